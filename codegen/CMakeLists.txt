@@ -1,0 +1,2 @@
+# The `upright` command and the libraries behind it.
+add_subdirectory(cli)

@@ -1,0 +1,18 @@
+// Each `upright` sub-command registers itself on the app; its callback does
+// the work. Exit codes: 0 success, 1 a requirement or check failed,
+// 2 bad input (spec errors, missing files, bad options).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace upright::cli {
+
+// Thrown by a command to end with a status and a message on stderr.
+struct Exit {
+  int status;
+  std::string message;
+};
+
+void add_check_command(CLI::App& app);
+
+}  // namespace upright::cli

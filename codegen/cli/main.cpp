@@ -1,0 +1,27 @@
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <iostream>
+
+#include "commands.hpp"
+#include "upright/spec_loader.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"upright: model-based design for two-wheeled self-balancing robots on AVR"};
+  app.set_version_flag("--version", std::string("upright ") + UPRIGHT_VERSION);
+  app.require_subcommand(1);
+  upright::cli::add_check_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int status = app.exit(e);
+    return status == 0 ? 0 : 2;  // CLI11 uses 0 for --help and --version
+  } catch (const upright::SpecError& e) {
+    std::fputs(e.what(), stderr);
+    return 2;
+  } catch (const upright::cli::Exit& e) {
+    if (!e.message.empty()) std::cerr << e.message << '\n';
+    return e.status;
+  }
+  return 0;
+}

@@ -1,0 +1,2 @@
+# The physical world: spec loader, plant, sensors, actuators, simavr board.
+add_subdirectory(spec)

@@ -1,0 +1,3 @@
+# One folder per area; each registers its GoogleTest cases with CTest labels
+# (unit, sil, pil, closed_loop, fault, spec).
+add_subdirectory(spec)

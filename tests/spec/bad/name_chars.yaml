@@ -1,0 +1,3 @@
+# expect: 3:9: robot.name: must be letters, digits
+robot:
+  name: my robot!
