@@ -73,9 +73,15 @@ TEST(Step, FirstStepSeedsTheFilterAndSecondStepMatchesHandCalculation) {
   const double tilt0 = std::atan2(-in.accel_x, in.accel_z);
   const double rate = 1 * deg;
   EXPECT_NEAR(first.tilt_rad, tilt0, 1e-15);
-  // Speed PI at rest: error 0 -> set-point 0. Angle PID: 30 e + 200 e dt + 1.5 rate.
-  const double integral0 = 200 * tilt0 * 0.002;
-  const double target0 = 30 * tilt0 + integral0 + 1.5 * rate;
+  // Speed PI: the wheels stand still, the ground speed is r x tilt rate.
+  const double speed_error0 = 0 - rate * 0.030;
+  const double speed_integral0 = 0.05 * speed_error0 * 0.002;
+  const double setpoint0 = 0.1 * speed_error0 + speed_integral0;
+  EXPECT_NEAR(first.tilt_setpoint_rad, setpoint0, 1e-15);
+  // Angle PID: 30 e + 200 e dt + 1.5 rate.
+  const double error0 = tilt0 - setpoint0;
+  const double integral0 = 200 * error0 * 0.002;
+  const double target0 = 30 * error0 + integral0 + 1.5 * rate;
   const double max_step = 300 * 0.002;  // acceleration limit per step
   const double wheel0 = std::min(target0, max_step);
   EXPECT_NEAR(first.step_rate_left_hz, wheel0 * d.counts_per_rad, 1e-9);
@@ -86,9 +92,9 @@ TEST(Step, FirstStepSeedsTheFilterAndSecondStepMatchesHandCalculation) {
   const double alpha = 0.5 / 0.502;
   const double tilt1 = alpha * (tilt0 + rate * 0.002) + (1 - alpha) * tilt0;
   EXPECT_NEAR(second.tilt_rad, tilt1, 1e-15);
-  // The speed loop now sees the commanded wheel speed of step 0.
-  const double speed_error = 0 - wheel0 * 0.030;
-  const double speed_integral = 0.05 * speed_error * 0.002;
+  // The speed loop sees the commanded wheel speed of step 0 plus the tilt rate.
+  const double speed_error = 0 - (wheel0 + rate) * 0.030;
+  const double speed_integral = speed_integral0 + 0.05 * speed_error * 0.002;
   const double setpoint = 0.1 * speed_error + speed_integral;
   EXPECT_NEAR(second.tilt_setpoint_rad, setpoint, 1e-15);
   const double error1 = tilt1 - setpoint;

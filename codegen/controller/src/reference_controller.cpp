@@ -75,13 +75,15 @@ void ReferenceController::update_wheel_speeds(const ControllerInputs& in) {
   s_.wheel_speed_right_rad_s = blocks::lowpass(s_.wheel_speed_right_rad_s, right, beta);
 }
 
-// Speed PI: forward speed error -> tilt set-point. The stepper's speed is the
-// one it commands; the dc motor's is measured by the encoders.
+// Speed PI: forward speed error -> tilt set-point. The wheels turn relative
+// to the body, so the ground speed is r (wheel rate + tilt rate). The
+// stepper's wheel rate is the one it commands; the dc motor's is measured.
 double ReferenceController::speed_loop() {
   const double wheel_rad_s = d_.structure == ControllerStructure::cascade_with_motor_speed_pid
                                  ? 0.5 * (s_.wheel_speed_left_rad_s + s_.wheel_speed_right_rad_s)
                                  : s_.wheel_speed_rad_s;
-  const double error = s_.speed_command_m_s - wheel_rad_s * d_.wheel_radius_m;
+  const double ground_m_s = (wheel_rad_s + s_.tilt_rate_rad_s) * d_.wheel_radius_m;
+  const double error = s_.speed_command_m_s - ground_m_s;
   const double limit = d_.tilt_setpoint_limit_rad;
   s_.speed_integral_rad = blocks::clamp(s_.speed_integral_rad + d_.gains.speed_ki * error * d_.period_s, limit);
   return blocks::clamp(d_.gains.speed_kp * error + s_.speed_integral_rad, limit);
