@@ -1,2 +1,3 @@
 # The physical world: spec loader, plant, sensors, actuators, simavr board.
 add_subdirectory(spec)
+add_subdirectory(sensors)
