@@ -14,7 +14,7 @@
 
 #include "units.hpp"
 #include "upright/sha256.hpp"
-#include "yaml_reader.hpp"
+#include "upright/yaml_reader.hpp"
 
 namespace upright {
 

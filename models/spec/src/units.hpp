@@ -2,7 +2,7 @@
 #pragma once
 
 #include "upright/spec.hpp"
-#include "yaml_reader.hpp"
+#include "upright/yaml_reader.hpp"
 
 namespace upright::units {
 

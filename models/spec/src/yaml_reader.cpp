@@ -1,4 +1,4 @@
-#include "yaml_reader.hpp"
+#include "upright/yaml_reader.hpp"
 
 #include <fmt/format.h>
 
