@@ -2,4 +2,5 @@
 # (unit, sil, pil, closed_loop, fault, spec).
 add_subdirectory(spec)
 add_subdirectory(sensors)
+add_subdirectory(firmware)
 add_subdirectory(controller)
