@@ -14,5 +14,11 @@ struct Exit {
 };
 
 void add_check_command(CLI::App& app);
+void add_tune_command(CLI::App& app);
+void add_generate_command(CLI::App& app);
+void add_build_command(CLI::App& app);
+void add_flash_command(CLI::App& app);
+void add_linearize_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
 
 }  // namespace upright::cli

@@ -11,6 +11,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("upright ") + UPRIGHT_VERSION);
   app.require_subcommand(1);
   upright::cli::add_check_command(app);
+  upright::cli::add_tune_command(app);
+  upright::cli::add_generate_command(app);
+  upright::cli::add_build_command(app);
+  upright::cli::add_flash_command(app);
+  upright::cli::add_linearize_command(app);
+  upright::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

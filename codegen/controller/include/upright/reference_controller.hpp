@@ -61,6 +61,8 @@ class ReferenceController {
   void reset(double gyro_bias_lsb);
   ControllerOutputs step(const ControllerInputs& in);
   const ControllerState& state() const { return s_; }
+  // SIL: continue from another implementation's state (converted to SI).
+  void set_state(const ControllerState& state) { s_ = state; }
   const ControllerDesign& design() const { return d_; }
 
  private:

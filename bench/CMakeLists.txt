@@ -1,0 +1,3 @@
+# Benchmarks that print ratios measured side by side in one run.
+add_subdirectory(plant)
+add_subdirectory(codegen)

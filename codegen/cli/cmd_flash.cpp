@@ -1,0 +1,85 @@
+// upright flash SPEC --port PORT [--baud 57600|115200] [--programmer arduino]
+//                    [--hex FILE] [--build-dir DIR] [--dry-run]
+//
+// Writes the robot's firmware HEX through its bootloader with avrdude, which
+// reads it back and verifies it. The default baud, 57600, is that of the
+// 2 KB ATmegaBOOT bootloader the specs reserve (older Nanos); optiboot
+// Nanos take 115200. Builds the firmware first when the HEX is missing.
+// Exit 2 for a missing port or a failing avrdude.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <iostream>
+
+#include "build_support.hpp"
+#include "commands.hpp"
+#include "upright/spec_loader.hpp"
+
+namespace upright::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct FlashOptions {
+  std::string spec_path, port, programmer = "arduino", hex, build_dir, avrdude = "avrdude";
+  int baud = 57600;
+  bool dry_run = false;
+};
+
+std::string avrdude_part(const std::string& mcu_model) {
+  std::string part = mcu_model;
+  std::transform(part.begin(), part.end(), part.begin(), [](unsigned char c) { return std::tolower(c); });
+  return part;  // "ATmega328P" -> "atmega328p", avrdude's part name
+}
+
+void run_flash(const FlashOptions& o) {
+  const RobotSpec spec = load_spec(o.spec_path);
+  if (o.port.empty())
+    throw Exit{2, "upright flash: no serial port given: pass --port (e.g. --port /dev/ttyUSB0)"};
+  const std::string hex = o.hex.empty() ? default_hex_path(o.spec_path, o.build_dir) : fs::absolute(o.hex).string();
+  // -D: the bootloader erases each page as it writes it (and cannot chip-erase).
+  const std::string command =
+      fmt::format("{} -p {} -c {} -P {} -b {} -D -U flash:w:{}:i", shell_quote(o.avrdude), avrdude_part(spec.mcu.model),
+                  shell_quote(o.programmer), shell_quote(o.port), o.baud, shell_quote(hex));
+  if (o.dry_run) {
+    std::cout << command << "\n";
+    return;
+  }
+  if (!fs::exists(o.port))
+    throw Exit{2, fmt::format("upright flash: serial port {} does not exist (is the robot plugged in? "
+                              "ls /dev/ttyUSB* /dev/ttyACM*)", o.port)};
+  if (!fs::exists(hex)) {
+    if (!o.hex.empty()) throw Exit{2, "upright flash: no such HEX file: " + hex};
+    std::cout << "upright flash: " << hex << " missing; building it first\n";
+    build_firmware(o.spec_path, "", o.build_dir, UPRIGHT_TEMPLATES_DIR);
+  }
+  std::cout << command << "\n" << std::flush;
+  const CommandResult r = run_captured(command);
+  std::cout << r.output;
+  if (r.status != 0)
+    throw Exit{2, fmt::format("upright flash: avrdude failed (status {}): check the port, the baud ({} for the "
+                              "2 KB ATmegaBOOT bootloader, 115200 for optiboot) and that nothing else holds the port",
+                              r.status, 57600)};
+  std::cout << "upright flash: " << spec.name << " written and verified on " << o.port << "\n";
+}
+
+}  // namespace
+
+void add_flash_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("flash", "Write the firmware to the robot through its bootloader (avrdude)");
+  auto o = std::make_shared<FlashOptions>();
+  cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
+  cmd->add_option("--port", o->port, "serial port of the robot (e.g. /dev/ttyUSB0)");
+  cmd->add_option("--baud", o->baud, "bootloader baud rate")->check(CLI::IsMember({57600, 115200}));
+  cmd->add_option("--programmer", o->programmer, "avrdude programmer type");
+  cmd->add_option("--hex", o->hex, "HEX file to write (default: the one `upright build` makes)");
+  cmd->add_option("--build-dir", o->build_dir, "build folder (default build/avr/<robot>/)");
+  cmd->add_option("--avrdude", o->avrdude, "avrdude program");
+  cmd->add_flag("--dry-run", o->dry_run, "print the avrdude command and do nothing");
+  cmd->callback([o] { run_flash(*o); });
+}
+
+}  // namespace upright::cli

@@ -1,0 +1,82 @@
+// upright generate SPEC [--design FILE] [--out DIR] [--check]
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "upright/design_file.hpp"
+#include "upright/generate.hpp"
+#include "upright/sha256.hpp"
+#include "upright/spec_loader.hpp"
+
+namespace upright::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct GenerateOptions {
+  std::string spec_path, design_path, out_dir, templates_dir = UPRIGHT_TEMPLATES_DIR;
+  bool check = false;
+};
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void run_generate(const GenerateOptions& o) {
+  const RobotSpec spec = load_spec(o.spec_path);
+  // generated/<robot>/ beside the spec's models/ folder unless told otherwise.
+  const fs::path root = fs::absolute(o.spec_path).parent_path().parent_path();
+  const std::string out_dir = o.out_dir.empty() ? (root / "generated" / spec.name).string() : o.out_dir;
+  const std::string design_path = o.design_path.empty() ? (fs::path(out_dir) / "design.yaml").string() : o.design_path;
+  if (!fs::exists(design_path))
+    throw Exit{2, design_path + ": no design file; run `upright tune " + o.spec_path + "` first or pass --design"};
+  const DesignFile design = read_design_file(design_path);
+  fixedpoint::GenerationInfo info;
+  info.tool_version = UPRIGHT_VERSION;
+  info.templates_dir = o.templates_dir;
+  info.design_file = fs::path(design_path).filename().string();
+  info.design_sha256 = sha256_hex(file_bytes(design_path));
+  fixedpoint::Generation g;
+  try {
+    g = fixedpoint::generate(spec, design.gains, info);
+  } catch (const fixedpoint::FixedPointError& e) {
+    throw Exit{1, std::string("upright generate: ") + spec.name + ": " + e.what()};
+  } catch (const std::runtime_error& e) {
+    throw Exit{2, std::string("upright generate: ") + e.what()};
+  }
+  if (o.check) {
+    const std::vector<std::string> stale = fixedpoint::stale_files(out_dir, g.files);
+    if (stale.empty()) {
+      std::cout << out_dir << ": up to date\n";
+      return;
+    }
+    std::string msg = "stale generated files (run `upright generate " + o.spec_path + "`):";
+    for (const auto& f : stale) msg += "\n  " + f;
+    throw Exit{1, msg};
+  }
+  fixedpoint::write_generated(out_dir, g.files);
+  std::cout << "wrote " << out_dir << " (" << g.files.size() << " files)\n";
+  for (const auto& b : g.plan.budgets)
+    std::cout << "  " << b.signal << ": error bound " << b.bound << " " << b.si_unit << " (budget " << b.budget << ")\n";
+}
+
+}  // namespace
+
+void add_generate_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("generate", "Generate the fixed-point controller into generated/<robot>/");
+  auto o = std::make_shared<GenerateOptions>();
+  cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
+  cmd->add_option("--design", o->design_path, "design file (default generated/<robot>/design.yaml)");
+  cmd->add_option("--out", o->out_dir, "output folder (default generated/<robot>/ beside models/)");
+  cmd->add_option("--templates", o->templates_dir, "templates folder");
+  cmd->add_flag("--check", o->check, "exit 1 naming the files that differ from a fresh generation");
+  cmd->callback([o] { run_generate(*o); });
+}
+
+}  // namespace upright::cli

@@ -1,0 +1,75 @@
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "upright/design_file.hpp"
+#include "upright/spec_loader.hpp"
+#include "upright/tuner.hpp"
+
+namespace upright::cli {
+
+namespace {
+
+void print_result(const RobotSpec& spec, const TuneResult& r) {
+  const CascadeGains& g = r.gains;
+  fmt::print("gains\n");
+  fmt::print("  complementary filter time constant  {:.4f} s\n", g.filter_time_constant_s);
+  fmt::print("  tilt-rate low-pass                  {:.2f} Hz\n", g.rate_lowpass_hz);
+  fmt::print("  speed PI   kp {:.5f} rad/(m/s)  ki {:.5f} rad/m\n", g.speed_kp, g.speed_ki);
+  fmt::print("  angle PID  kp {:.4f} 1/s  ki {:.4f} 1/s^2  kd {:.5f}\n", g.angle_kp, g.angle_ki, g.angle_kd);
+  if (spec.controller.structure == ControllerStructure::cascade_with_motor_speed_pid)
+    fmt::print("  motor PID  kp {:.5f}  ki {:.5f}  wheel-speed low-pass {:.2f} Hz\n", g.motor_kp, g.motor_ki,
+               g.wheel_speed_lowpass_hz);
+  const TuneMetrics& m = r.metrics;
+  fmt::print("linear-model metrics (nominal)\n");
+  fmt::print("  {:<22} {:>10} {:>10} {:>11} {:>14}\n", "scenario", "settling s", "overshoot", "peak tilt", "peak steps/s");
+  for (const ScenarioMetrics& s : m.nominal)
+    fmt::print("  {:<22} {:>10.3f} {:>9.1f}% {:>9.2f}deg {:>14.0f}\n", s.scenario, s.settling_time_s,
+               100 * s.overshoot_fraction, s.peak_tilt_rad * 180 / pi, s.peak_step_rate_hz);
+  fmt::print("  worst settling {:.3f} s at {}\n", m.worst_settling_time_s, m.worst_corner);
+  fmt::print("  margins: gain {:.1f} dB, phase {:.1f} deg, delay {:.2f} ms (crossover {:.2f} Hz)\n",
+             m.gain_margin_db, m.phase_margin_deg, 1e3 * m.delay_margin_s, m.crossover_hz);
+  fmt::print("  max spectral radius over corners {:.5f}; noise RMS step rate {:.1f}\n", m.max_spectral_radius,
+             m.noise_rms_step_rate_hz);
+  fmt::print("  {} Ipopt iterations in {:.2f} s\n", m.iterations, m.tuning_time_s);
+}
+
+}  // namespace
+
+void add_tune_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("tune", "Tune the cascade's gains with Ipopt against the spec's requirements");
+  struct Args {
+    std::string spec;
+    std::string generated = "generated";
+    bool quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  cmd->add_option("SPEC", args->spec, "robot spec (models/<robot>.yaml)")->required();
+  cmd->add_option("--generated", args->generated, "folder holding generated/<robot>/");
+  cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  cmd->callback([args] {
+    const RobotSpec spec = load_spec(args->spec);
+    TuneOptions options;
+    options.progress = args->quiet ? nullptr : &std::cerr;
+    const TuneResult result = tune(spec, options);
+    print_result(spec, result);
+    if (!result.feasible)
+      throw Exit{1, fmt::format("upright tune: the requirements of {} cannot all be met; binding constraint: {}",
+                                args->spec, result.binding)};
+    DesignFile design;
+    design.tool_version = UPRIGHT_VERSION;
+    design.robot = spec.name;
+    design.spec_path = args->spec;
+    design.spec_sha256 = spec.source_sha256;
+    design.gains = result.gains;
+    design.metrics = result.metrics;
+    const std::string path = (std::filesystem::path(args->generated) / spec.name / "design.yaml").string();
+    write_design_file(path, design);
+    fmt::print("wrote {}\n", path);
+  });
+}
+
+}  // namespace upright::cli

@@ -1,0 +1,78 @@
+// The GeneratedController adapter of one robot's generated code. Compiled
+// once per robot with UPRIGHT_GENERATED_NAMESPACE set to its namespace and
+// generated/<robot>/ on the include path (codegen/fixedpoint/CMakeLists.txt).
+#include "controller.hpp"
+#include "upright/sil.hpp"
+#include "upright/sil_registry.hpp"
+
+namespace upright::fixedpoint {
+namespace {
+
+namespace gen = UPRIGHT_GENERATED_NAMESPACE;
+
+class Adapter final : public GeneratedController {
+ public:
+  std::string robot() const override { return UPRIGHT_GENERATED_ROBOT; }
+  void reset(int32_t gyro_bias_q8) override { gen::reset(s_, gyro_bias_q8); }
+
+  RawOutputs step(const ControllerInputs& in) override {
+    gen::Inputs g;
+    g.accel_x = in.accel_x;
+    g.accel_z = in.accel_z;
+    g.gyro_y = in.gyro_y;
+    g.wheel_counts_left = in.wheel_counts_left;
+    g.wheel_counts_right = in.wheel_counts_right;
+    g.speed_command_mm_s = in.speed_command_mm_s;
+    g.turn_command_dps = in.turn_command_dps;
+    g.command_received = in.command_received;
+    const gen::Outputs o = gen::step(s_, g);
+    RawOutputs r;
+#if UPRIGHT_GENERATED_DC_MOTOR
+    r.duty_left = o.duty_left;
+    r.duty_right = o.duty_right;
+#else
+    r.step_rate_left = o.step_rate_left;
+    r.step_rate_right = o.step_rate_right;
+#endif
+    r.tilt = o.tilt;
+    r.tilt_setpoint = o.tilt_setpoint;
+    r.motors_enabled = o.motors_enabled;
+    return r;
+  }
+
+  RawState state() const override {
+    RawState r;
+    r.gyro_bias_q8 = s_.gyro_bias_q8;
+    r.tilt = s_.tilt;
+    r.tilt_rate = s_.tilt_rate;
+    r.speed_integral = s_.speed_integral;
+    r.angle_integral = s_.angle_integral;
+    r.wheel_speed = s_.wheel_speed;
+#if UPRIGHT_GENERATED_DC_MOTOR
+    r.wheel_speed_left = s_.wheel_speed_left;
+    r.wheel_speed_right = s_.wheel_speed_right;
+    r.last_counts_left = s_.last_counts_left;
+    r.last_counts_right = s_.last_counts_right;
+    r.motor_integral_left = s_.motor_integral_left;
+    r.motor_integral_right = s_.motor_integral_right;
+    r.motor_error_left = s_.motor_error_left;
+    r.motor_error_right = s_.motor_error_right;
+#endif
+    r.speed_command = s_.speed_command;
+    r.turn_command = s_.turn_command;
+    r.command_age_steps = s_.command_age_steps;
+    r.armed = s_.armed;
+    r.started = s_.started;
+    return r;
+  }
+
+ private:
+  gen::State s_ = gen::State();
+};
+
+const bool registered = register_generated_controller(UPRIGHT_GENERATED_ROBOT, [] {
+  return std::unique_ptr<GeneratedController>(new Adapter());
+});
+
+}  // namespace
+}  // namespace upright::fixedpoint

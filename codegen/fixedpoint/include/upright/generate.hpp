@@ -1,0 +1,46 @@
+// `upright generate`: the fixed-point plan rendered through templates/ into
+// generated/<robot>/, deterministically and atomically.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "upright/controller_design.hpp"
+#include "upright/fixed_point_plan.hpp"
+#include "upright/spec.hpp"
+
+namespace upright::fixedpoint {
+
+struct GeneratedFile {
+  std::string name;  // inside generated/<robot>/
+  std::string text;
+};
+
+struct GenerationInfo {
+  std::string tool_version;
+  std::string templates_dir;
+  std::string design_file;    // file name shown in headers
+  std::string design_sha256;  // of the design file's bytes
+};
+
+struct Generation {
+  ControllerDesign design;
+  FixedPointPlan plan;
+  std::vector<GeneratedFile> files;  // controller.hpp, controller.cpp, params.hpp, manifest.json
+};
+
+// C identifier of a robot name ("seed-robot" -> "seed_robot").
+std::string robot_identifier(const std::string& robot);
+
+// Analyses and renders; throws FixedPointError, or std::runtime_error for a missing template.
+Generation generate(const RobotSpec& spec, const CascadeGains& gains, const GenerationInfo& info);
+
+// Writes the files into out_dir through a temporary sibling folder and a
+// rename; other files already in out_dir (design.yaml, report.html) are kept.
+// On failure out_dir is left as it was.
+void write_generated(const std::string& out_dir, const std::vector<GeneratedFile>& files);
+
+// Names of the files in out_dir that are missing or differ.
+std::vector<std::string> stale_files(const std::string& out_dir, const std::vector<GeneratedFile>& files);
+
+}  // namespace upright::fixedpoint

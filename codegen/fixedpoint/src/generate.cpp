@@ -1,0 +1,212 @@
+#include "upright/generate.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <kainjow/mustache.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace upright::fixedpoint {
+
+namespace fs = std::filesystem;
+using kainjow::mustache::data;
+using kainjow::mustache::mustache;
+
+namespace {
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Numbers in the manifest and comments: fixed significant digits, no locale.
+std::string num(double x) {
+  if (x == 0) return "0";
+  return fmt::format("{:.6g}", x);
+}
+
+std::string json_string(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    out += c;
+  }
+  return out;
+}
+
+const char* kind_name(ErrorKind k) {
+  switch (k) {
+    case ErrorKind::exact: return "exact";
+    case ErrorKind::free_running: return "free_running";
+    case ErrorKind::one_step: return "one_step";
+  }
+  return "";
+}
+
+std::string signal_doc(const Signal& s) {
+  std::string doc = fmt::format("{} x 2^-{}, range {}..{} {}", s.format.unit_name, s.format.frac, num(s.lo), num(s.hi),
+                                s.si_unit);
+  if (s.error > 0) doc += fmt::format(", error <= {} {}", num(s.error), s.si_unit);
+  return doc;
+}
+
+template <class T, class F>
+data list_of(const std::vector<T>& items, F fill) {
+  data list{data::type::list};
+  for (size_t i = 0; i < items.size(); ++i) {
+    data item = fill(items[i]);
+    item.set("last", i + 1 == items.size());
+    list.push_back(item);
+  }
+  return list;
+}
+
+data template_data(const RobotSpec& spec, const Generation& g, const GenerationInfo& info) {
+  const FixedPointPlan& plan = g.plan;
+  data d;
+  d.set("tool_version", info.tool_version);
+  d.set("robot", spec.name);
+  d.set("namespace", robot_identifier(spec.name));
+  std::string guard = robot_identifier(spec.name);
+  for (char& c : guard) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  d.set("guard", guard);
+  d.set("spec_file", json_string(fs::path(spec.source_path).filename().string()));
+  d.set("spec_sha256", spec.source_sha256);
+  d.set("design_file", json_string(info.design_file));
+  d.set("design_sha256", info.design_sha256);
+  d.set("rate_hz", num(spec.mcu.control_rate_hz));
+  d.set("dc_motor", plan.dc_motor);
+  d.set("dc_motor_flag", plan.dc_motor ? "1" : "0");
+  d.set("actuator", plan.dc_motor ? "dc_motor" : "stepper");
+  d.set("byte_aligned", plan.byte_aligned ? "true" : "false");
+  d.set("constants", list_of(plan.constants, [](const Constant& c) {
+          data item;
+          item.set("name", c.name);
+          item.set("ctype", c.ctype);
+          // INT32_MIN cannot be written as a literal; no constant reaches it.
+          item.set("value", std::to_string(c.value));
+          item.set("comment", c.comment);
+          return item;
+        }));
+  const size_t n = plan.atan_coefficients_q24.size();
+  d.set("atan_last", fmt::format("kAtanC{}", n - 1));
+  data horner{data::type::list};
+  for (size_t k = n - 1; k-- > 0;) horner.push_back(data("name", fmt::format("kAtanC{}", k)));
+  d.set("atan_horner", horner);
+  d.set("atan_terms", std::to_string(n));
+  d.set("atan_error", num(plan.atan_error_rad));
+  for (const Signal& s : plan.signals) d.set(s.name + "_doc", signal_doc(s));
+  d.set("signals", list_of(plan.signals, [](const Signal& s) {
+          data item;
+          item.set("name", s.name);
+          item.set("block", s.block);
+          item.set("unit", s.si_unit);
+          item.set("lo", num(s.lo));
+          item.set("hi", num(s.hi));
+          item.set("bits", std::to_string(s.format.bits));
+          item.set("frac", std::to_string(s.format.frac));
+          item.set("base_unit", s.format.unit_name);
+          item.set("base_unit_si", num(s.format.unit));
+          item.set("error", num(s.error));
+          item.set("kind", kind_name(s.kind));
+          item.set("saturates", s.saturates ? "true" : "false");
+          return item;
+        }));
+  d.set("budgets", list_of(plan.budgets, [](const Budget& b) {
+          data item;
+          item.set("signal", b.signal);
+          item.set("bound", num(b.bound));
+          item.set("budget", num(b.budget));
+          item.set("unit", b.si_unit);
+          return item;
+        }));
+  d.set("sites", list_of(plan.saturation_sites, [](const std::string& s) { return data("name", s); }));
+  const std::vector<std::string> names{"controller.hpp", "controller.cpp", "params.hpp", "manifest.json"};
+  d.set("files", list_of(names, [](const std::string& s) { return data("name", s); }));
+  return d;
+}
+
+std::string render(const fs::path& dir, const std::string& name, const data& d, const std::string& header) {
+  mustache tmpl(read_text(dir / (name + ".mustache")));
+  if (!tmpl.is_valid()) throw std::runtime_error(fmt::format("template {}: {}", name, tmpl.error_message()));
+  tmpl.set_custom_escape([](const std::string& s) { return s; });  // C++ and JSON, not HTML
+  data with_partial = d;
+  with_partial.set("header", data(kainjow::mustache::partial([header] { return header; })));
+  std::string text = tmpl.render(with_partial);
+  if (!tmpl.is_valid()) throw std::runtime_error(fmt::format("template {}: {}", name, tmpl.error_message()));
+  return text;
+}
+
+}  // namespace
+
+std::string robot_identifier(const std::string& robot) {
+  std::string id;
+  for (char c : robot) id += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  if (id.empty() || std::isdigit(static_cast<unsigned char>(id[0]))) id = "robot_" + id;
+  return id;
+}
+
+Generation generate(const RobotSpec& spec, const CascadeGains& gains, const GenerationInfo& info) {
+  Generation g;
+  g.design = make_controller_design(spec, gains);
+  g.plan = analyse(spec, g.design);
+  const fs::path dir(info.templates_dir);
+  const data d = template_data(spec, g, info);
+  const std::string header = read_text(dir / "header.mustache");
+  for (const char* name : {"controller.hpp", "controller.cpp", "params.hpp", "manifest.json"})
+    g.files.push_back({name, render(dir, name, d, header)});
+  return g;
+}
+
+void write_generated(const std::string& out_dir, const std::vector<GeneratedFile>& files) {
+  const fs::path out = fs::absolute(out_dir);
+  fs::create_directories(out.parent_path());
+  const fs::path tmp = out.parent_path() / ("." + out.filename().string() + ".new");
+  const fs::path old = out.parent_path() / ("." + out.filename().string() + ".old");
+  fs::remove_all(tmp);
+  fs::remove_all(old);
+  fs::create_directory(tmp);
+  try {
+    if (fs::exists(out))
+      for (const auto& entry : fs::directory_iterator(out))
+        fs::copy(entry.path(), tmp / entry.path().filename(), fs::copy_options::recursive);
+    for (const auto& f : files) {
+      std::ofstream o(tmp / f.name, std::ios::binary | std::ios::trunc);
+      o << f.text;
+      o.close();
+      if (!o) throw std::runtime_error("cannot write " + (tmp / f.name).string());
+    }
+    const bool had_old = fs::exists(out);
+    if (had_old) fs::rename(out, old);
+    std::error_code ec;
+    fs::rename(tmp, out, ec);
+    if (ec) {
+      if (had_old) fs::rename(old, out);
+      throw std::runtime_error("cannot move " + tmp.string() + " to " + out.string() + ": " + ec.message());
+    }
+    if (had_old) fs::remove_all(old);
+  } catch (...) {
+    std::error_code ignore;
+    fs::remove_all(tmp, ignore);
+    throw;
+  }
+}
+
+std::vector<std::string> stale_files(const std::string& out_dir, const std::vector<GeneratedFile>& files) {
+  std::vector<std::string> stale;
+  for (const auto& f : files) {
+    const fs::path p = fs::path(out_dir) / f.name;
+    if (!fs::exists(p) || read_text(p) != f.text) stale.push_back(p.string());
+  }
+  return stale;
+}
+
+}  // namespace upright::fixedpoint

@@ -1,0 +1,8 @@
+# The tuner: the linear loop model and Ipopt over the cascade's gains.
+add_library(upright_tuner
+  src/loop_model.cpp
+  src/tuning_problem.cpp
+  src/tuner.cpp)
+target_include_directories(upright_tuner PUBLIC include)
+target_link_libraries(upright_tuner PUBLIC upright_controller upright_plant upright_sensors Eigen3::Eigen
+  PRIVATE PkgConfig::IPOPT fmt::fmt)

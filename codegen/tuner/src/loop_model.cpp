@@ -1,0 +1,441 @@
+#include "upright/loop_model.hpp"
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <algorithm>
+#include <cmath>
+
+#include "upright/linearize.hpp"
+#include "upright/mpu6050.hpp"
+#include "upright/plant.hpp"
+
+namespace upright {
+
+namespace {
+
+Eigen::RowVectorXd unit_row(int n, int i) {
+  Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n);
+  if (i >= 0) r[i] = 1;
+  return r;
+}
+
+// Zero-order hold: exp([[A, B], [0, 0]] T) = [[Ad, Bd], [0, I]].
+void discretise(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double T, Eigen::MatrixXd& Ad,
+                Eigen::MatrixXd& Bd) {
+  const int n = A.rows(), m = B.cols();
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + m, n + m);
+  M.topLeftCorner(n, n) = A * T;
+  M.topRightCorner(n, m) = B * T;
+  const Eigen::MatrixXd E = M.exp();
+  Ad = E.topLeftCorner(n, n);
+  Bd = E.topRightCorner(n, m);
+}
+
+// State of the forward sub-model one period after a small push from rest,
+// from the nonlinear plant, scaled to 1 N s.
+Eigen::VectorXd push_response(const RobotSpec& spec, const LinearModel& lm, double T) {
+  const double impulse = 1e-3;
+  Plant plant(spec);
+  plant.reset(PlantPoint{});
+  plant.push_next_interval(impulse);
+  plant.step_to(T, PlantInputs{});
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(lm.states.size());
+  auto set = [&](const char* name, double v) {
+    if (int i = lm.state_index(name); i >= 0) x[i] = v / impulse;
+  };
+  set("tilt_rad", plant.tilt_rad());
+  set("tilt_rate_rad_s", plant.tilt_rate_rad_s());
+  set("wheel_rad", 0.5 * (plant.wheel_angle_rad(0) + plant.wheel_angle_rad(1)));
+  set("wheel_rate_rad_s", 0.5 * (plant.wheel_rate_rad_s(0) + plant.wheel_rate_rad_s(1)));
+  return x;
+}
+
+// Controller state layout; the dc cascade appends its motor-speed loop.
+enum Z { z_tilt, z_rate, z_speed_integral, z_angle_integral, z_wheel, z_wheel_speed,
+         z_motor_integral, z_motor_error, z_duty, z_count };
+
+int controller_states(ControllerStructure s) {
+  return s == ControllerStructure::cascade_with_motor_speed_pid ? z_count : z_wheel_speed;
+}
+
+struct StepOut {
+  Eigen::VectorXd z;
+  double setpoint = 0;
+};
+
+// One step of the cascade without saturations; the same order of updates as
+// ReferenceController::step.
+StepOut linear_step(const ControllerDesign& d, const Eigen::VectorXd& zp, double m_tilt, double m_rate,
+                    double m_travel, double r) {
+  const auto& g = d.gains;
+  const double T = d.period_s, alpha = d.filter_alpha(), beta = d.rate_lowpass_beta();
+  const bool dc = d.structure == ControllerStructure::cascade_with_motor_speed_pid;
+  StepOut o;
+  Eigen::VectorXd& z = o.z;
+  z = zp;
+  z[z_tilt] = alpha * (zp[z_tilt] + m_rate * T) + (1 - alpha) * m_tilt;
+  z[z_rate] = zp[z_rate] + beta * (m_rate - zp[z_rate]);
+  // The stepper's wheel speed is its last command; the dc motor's is its
+  // encoder speed, low-passed.
+  double wheel_rate = zp[z_wheel];
+  if (dc) {
+    const double bw = d.wheel_speed_lowpass_beta();
+    z[z_wheel_speed] = zp[z_wheel_speed] + bw * (m_travel / T - zp[z_wheel_speed]);
+    wheel_rate = z[z_wheel_speed];
+  }
+  const double speed_error = r - (wheel_rate + z[z_rate]) * d.wheel_radius_m;
+  z[z_speed_integral] = zp[z_speed_integral] + g.speed_ki * speed_error * T;
+  o.setpoint = g.speed_kp * speed_error + z[z_speed_integral];
+  const double error = z[z_tilt] - o.setpoint;
+  z[z_angle_integral] = zp[z_angle_integral] + g.angle_ki * error * T;
+  z[z_wheel] = g.angle_kp * error + z[z_angle_integral] + g.angle_kd * z[z_rate];
+  if (dc) {
+    const double motor_error = z[z_wheel] - z[z_wheel_speed];
+    z[z_motor_integral] = zp[z_motor_integral] + g.motor_ki * motor_error * T;
+    z[z_duty] = g.motor_kp * motor_error + z[z_motor_integral] + g.motor_kd * (motor_error - zp[z_motor_error]) / T;
+    z[z_motor_error] = motor_error;
+  }
+  return o;
+}
+
+double settle_abs(double x) {
+  const double eps = 0.1;
+  return std::sqrt(x * x + eps * eps) - eps;
+}
+
+
+// The robot's position on the floor does not change its dynamics: A and C
+// are invariant along the wheel angle (with the stepper's command moved
+// alike). That direction is a pure integrator no feedback loop here touches,
+// so it is removed: the stepper keeps the lag of its rotor behind the command
+// (command - wheel), the dc motor the wheel travel over each period (what the
+// encoder counts), and the spectral radius is that of the loop itself.
+struct ReducedModel {
+  Eigen::MatrixXd A, B, C, D;
+  int tilt = 0, tilt_rate = 1, wheel_rate = 2, lag = -1;  // lag: stepper command - wheel
+};
+
+ReducedModel reduce_position(const LinearModel& lm, bool stepper) {
+  const int n = lm.A.rows();
+  const int wheel = lm.state_index("wheel_rad"), command = lm.state_index("command_rad");
+  std::vector<int> kept;
+  for (int i = 0; i < n; ++i)
+    if (i != wheel && i != command) kept.push_back(i);
+  const int nr = static_cast<int>(kept.size()) + (stepper ? 1 : 0);
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(nr, n), E = Eigen::MatrixXd::Zero(n, nr);
+  for (int j = 0; j < static_cast<int>(kept.size()); ++j) P(j, kept[j]) = 1, E(kept[j], j) = 1;
+  ReducedModel r;
+  if (stepper) {
+    r.lag = nr - 1;
+    P(r.lag, command) = 1;
+    P(r.lag, wheel) = -1;
+    E(command, r.lag) = 1;  // the wheel at zero, the command at the lag
+  }
+  r.A = P * lm.A * E;
+  r.B = P * lm.B;
+  r.C = lm.C * E;
+  r.D = lm.D;
+  auto index_of = [&](const char* name) {
+    const int full = lm.state_index(name);
+    return static_cast<int>(std::find(kept.begin(), kept.end(), full) - kept.begin());
+  };
+  r.tilt = index_of("tilt_rad");
+  r.tilt_rate = index_of("tilt_rate_rad_s");
+  r.wheel_rate = index_of("wheel_rate_rad_s");
+  return r;
+}
+
+}  // namespace
+
+LoopPlant make_loop_plant(const RobotSpec& spec, const std::string& corner_name) {
+  const LinearModel lm = linearize(spec).forward_submodel();
+  const bool stepper = spec.actuator.type == ActuatorType::stepper;
+  const ReducedModel rm = reduce_position(lm, stepper);
+  const int n = rm.A.rows();
+  const int ax = lm.output_index("accel_x_m_s2"), gy = lm.output_index("gyro_y_rad_s");
+  const double tau_a = std::max(2e-4, mpu6050::dlpf_design(mpu6050::Sensor::accel, spec.imu.dlpf_cfg).delay_s);
+  const double tau_g = std::max(2e-4, mpu6050::dlpf_design(mpu6050::Sensor::gyro, spec.imu.dlpf_cfg).delay_s);
+  // Augmented: [reduced plant; accel_x through its DLPF; gyro through its
+  // DLPF; wheel travel since the last sample]. Each DLPF is a first-order lag
+  // with the datasheet's delay.
+  const int ia = n, ig = n + 1, it = n + 2, na = n + 3;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(na, na), B = Eigen::MatrixXd::Zero(na, 1);
+  A.topLeftCorner(n, n) = rm.A;
+  B.topRows(n) = rm.B;
+  A.block(ia, 0, 1, n) = rm.C.row(ax) / tau_a;
+  A(ia, ia) = -1 / tau_a;
+  B(ia, 0) = rm.D(ax, 0) / tau_a;
+  A.block(ig, 0, 1, n) = rm.C.row(gy) / tau_g;
+  A(ig, ig) = -1 / tau_g;
+  B(ig, 0) = rm.D(gy, 0) / tau_g;
+  A(it, rm.wheel_rate) = 1;
+
+  LoopPlant p;
+  p.actuator = spec.actuator.type;
+  p.period_s = spec.mcu.control_period_s();
+  p.corner = corner_name;
+  Eigen::MatrixXd Bd;
+  discretise(A, B, p.period_s, p.Ad, Bd);
+  p.Ad.col(it).setZero();  // the travel counter restarts at every sample
+  p.Bd = Bd.col(0);
+  p.tilt = unit_row(na, rm.tilt);
+  p.tilt_rate = unit_row(na, rm.tilt_rate);
+  p.wheel_travel = unit_row(na, it);
+  p.wheel_rate = unit_row(na, rm.wheel_rate);
+  p.accel_tilt = unit_row(na, ia) * (-1.0 / standard_gravity_m_s2);
+  p.gyro = unit_row(na, ig);
+  p.wheel_radius_m = spec.wheels.radius_m();
+  if (stepper) {
+    const auto& st = spec.actuator.stepper;
+    const double holding = st.holding_torque_N_m *
+                           std::min(1.0, spec.actuator.stepper_driver.current_limit_A / st.rated_current_A);
+    p.torque = holding * st.rotor_teeth() * unit_row(na, rm.lag) - st.damping_N_m_s_per_rad * p.wheel_rate;
+    p.peak_torque_N_m = st.pull_out_curve.front().torque_N_m;
+  } else {
+    const auto& m = spec.actuator.dc_motor;
+    const double k = m.gear_ratio * m.torque_constant_N_m_per_A;
+    p.torque = -(k * k / m.winding_resistance_ohm) * p.wheel_rate;  // plus the duty term, added per step
+    p.peak_torque_N_m = k * spec.actuator.dc_driver.supply_V / m.winding_resistance_ohm;
+  }
+  // A push changes only velocities over one period: map the full state to the reduced one.
+  const Eigen::VectorXd full = push_response(spec, lm, p.period_s);
+  p.push_response = Eigen::VectorXd::Zero(na);
+  p.push_response[rm.tilt] = full[lm.state_index("tilt_rad")];
+  p.push_response[rm.tilt_rate] = full[lm.state_index("tilt_rate_rad_s")];
+  p.push_response[rm.wheel_rate] = full[lm.state_index("wheel_rate_rad_s")];
+  if (stepper) p.push_response[rm.lag] = -full[lm.state_index("wheel_rad")];
+  else p.push_response[it] = full[lm.state_index("wheel_rad")];
+  return p;
+}
+
+std::vector<Corner> robustness_corners(const RobotSpec& spec) {
+  std::vector<Corner> corners{{"nominal", spec}};
+  const auto& r = spec.requirements.robustness;
+  for (int signs = 0; signs < 8; ++signs) {
+    const double sm = signs & 1 ? -1 : 1, sh = signs & 2 ? -1 : 1, si = signs & 4 ? -1 : 1;
+    Corner c{"", spec};
+    c.spec.body.mass_kg *= 1 + sm * r.mass_fraction;
+    c.spec.body.com_height_m *= 1 + sh * r.com_height_fraction;
+    c.spec.body.pitch_inertia_kg_m2 *= 1 + si * r.inertia_fraction;
+    c.spec.body.roll_inertia_kg_m2 *= 1 + si * r.inertia_fraction;
+    c.spec.body.yaw_inertia_kg_m2 *= 1 + si * r.inertia_fraction;
+    c.name = std::string("mass") + (sm > 0 ? "+" : "-") + std::to_string(int(std::lround(100 * r.mass_fraction))) +
+             "% com" + (sh > 0 ? "+" : "-") + std::to_string(int(std::lround(100 * r.com_height_fraction))) +
+             "% inertia" + (si > 0 ? "+" : "-") + std::to_string(int(std::lround(100 * r.inertia_fraction))) + "%";
+    corners.push_back(std::move(c));
+  }
+  return corners;
+}
+
+ClosedLoop::ClosedLoop(const LoopPlant& plant, const ControllerDesign& design) : plant_(plant), design_(design) {
+  nx_ = plant.Ad.rows();
+  nz_ = controller_states(design.structure);
+  const bool dc = design.structure == ControllerStructure::cascade_with_motor_speed_pid;
+  // The controller's matrices, read off its linear step on unit vectors.
+  Fz_ = Eigen::MatrixXd::Zero(nz_, nz_);
+  Gz_ = Eigen::MatrixXd::Zero(nz_, 3);
+  Hz_ = Eigen::VectorXd::Zero(nz_);
+  setpoint_ = Eigen::RowVectorXd::Zero(nz_ + 4);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nz_);
+  for (int j = 0; j < nz_; ++j) {
+    const StepOut o = linear_step(design, Eigen::VectorXd::Unit(nz_, j), 0, 0, 0, 0);
+    Fz_.col(j) = o.z;
+    setpoint_[j] = o.setpoint;
+  }
+  for (int j = 0; j < 4; ++j) {
+    const double m[4] = {j == 0 ? 1.0 : 0.0, j == 1 ? 1.0 : 0.0, j == 2 ? 1.0 : 0.0, j == 3 ? 1.0 : 0.0};
+    const StepOut o = linear_step(design, zero, m[0], m[1], m[2], m[3]);
+    if (j < 3) Gz_.col(j) = o.z; else Hz_ = o.z;
+    setpoint_[nz_ + j] = o.setpoint;
+  }
+  applied_ = unit_row(nz_, dc ? z_duty : z_wheel);
+  Eigen::MatrixXd Cm(3, nx_);
+  Cm << plant.accel_tilt, plant.gyro, plant.wheel_travel;
+  // State [x_k; z_(k-1)]: the plant runs on the output computed a period ago.
+  A_ = Eigen::MatrixXd::Zero(nx_ + nz_, nx_ + nz_);
+  A_.topLeftCorner(nx_, nx_) = plant.Ad;
+  A_.topRightCorner(nx_, nz_) = plant.Bd * applied_;
+  A_.bottomLeftCorner(nz_, nx_) = Gz_ * Cm;
+  A_.bottomRightCorner(nz_, nz_) = Fz_;
+  B_ref_ = Eigen::VectorXd::Zero(nx_ + nz_);
+  B_ref_.tail(nz_) = Hz_;
+  B_noise_ = Eigen::MatrixXd::Zero(nx_ + nz_, 2);
+  B_noise_.bottomRows(nz_) = Gz_.leftCols(2);
+  // Signals as rows on the closed-loop state: tilt, ground speed, wheel
+  // speed (commanded for the stepper, measured for the dc motor), tilt
+  // set-point (without its speed-command term), torque.
+  const int n = nx_ + nz_;
+  outputs_ = Eigen::MatrixXd::Zero(5, n);
+  outputs_.block(0, 0, 1, nx_) = plant.tilt;
+  outputs_.block(1, 0, 1, nx_) = (plant.wheel_rate + plant.tilt_rate) * plant.wheel_radius_m;
+  if (dc) outputs_.block(2, 0, 1, nx_) = plant.wheel_rate;
+  else outputs_.block(2, nx_, 1, nz_) = applied_;
+  outputs_.block(3, 0, 1, nx_) = setpoint_.segment(nz_, 3) * Cm;
+  outputs_.block(3, nx_, 1, nz_) = setpoint_.head(nz_);
+  outputs_.block(4, 0, 1, nx_) = plant.torque;
+  if (dc) outputs_.block(4, nx_, 1, nz_) = plant.peak_torque_N_m * applied_;
+  // Broken at the actuator input v: plant x+ = Ad x + Bd v; controller
+  // z = Fz z_prev + Gz Cm x; the computed output Su z reaches v a period later.
+  open_A_ = Eigen::MatrixXd::Zero(n, n);
+  open_A_.topLeftCorner(nx_, nx_) = plant.Ad;
+  open_A_.bottomLeftCorner(nz_, nx_) = Gz_ * Cm;
+  open_A_.bottomRightCorner(nz_, nz_) = Fz_;
+  open_B_ = Eigen::VectorXd::Zero(n);
+  open_B_.head(nx_) = plant.Bd;
+  open_C_.resize(n);
+  open_C_ << applied_ * Gz_ * Cm, applied_ * Fz_;
+}
+
+std::vector<std::complex<double>> ClosedLoop::eigenvalues() const {
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A_, false);
+  std::vector<std::complex<double>> ev(es.eigenvalues().data(), es.eigenvalues().data() + A_.rows());
+  std::sort(ev.begin(), ev.end(), [](auto a, auto b) { return std::abs(a) > std::abs(b); });
+  return ev;
+}
+
+double ClosedLoop::spectral_radius() const {
+  const auto ev = eigenvalues();
+  return ev.empty() ? 0.0 : std::abs(ev.front());
+}
+
+int push_intervals(double duration_s, double period_s) {
+  return std::max(1, static_cast<int>(std::lround(duration_s / period_s)));
+}
+
+Response ClosedLoop::simulate(const Scenario& sc) const {
+  const double T = plant_.period_s;
+  const int steps = static_cast<int>(std::lround(sc.duration_s / T));
+  const int push_step = sc.push_N_s != 0 ? static_cast<int>(std::lround(sc.push_at_s / T)) : -1;
+  const int push_steps = push_intervals(kPushDuration_s, T);
+  const int n = nx_ + nz_;
+  // Released at rest at the initial tilt, the DLPF settled on it, the filter seeded from it.
+  Eigen::VectorXd X = Eigen::VectorXd::Zero(n), next(n);
+  X.head(nx_) += plant_.tilt.transpose() * sc.initial_tilt_rad;
+  X[nx_ - 3] = -standard_gravity_m_s2 * sc.initial_tilt_rad;  // accel_x after its DLPF
+  X[nx_ + z_tilt] = sc.initial_tilt_rad;
+  const double r = sc.speed_step_m_s;
+  Eigen::VectorXd push = Eigen::VectorXd::Zero(n);
+  push.head(nx_) = plant_.push_response * (sc.push_N_s / push_steps);
+  Response out;
+  for (auto* v : {&out.time_s, &out.tilt_rad, &out.ground_speed_m_s, &out.wheel_command_rad_s,
+                  &out.tilt_setpoint_rad, &out.torque_N_m})
+    v->resize(steps);
+  Eigen::VectorXd y(outputs_.rows());
+  for (int k = 0; k < steps; ++k) {
+    if (push_step >= 0 && k >= push_step && k < push_step + push_steps) X += push;
+    y.noalias() = outputs_ * X;
+    out.time_s[k] = k * T;
+    out.tilt_rad[k] = y[0];
+    out.ground_speed_m_s[k] = y[1];
+    out.wheel_command_rad_s[k] = y[2];
+    out.tilt_setpoint_rad[k] = y[3] + setpoint_[nz_ + 3] * r;
+    out.torque_N_m[k] = y[4];
+    next.noalias() = A_ * X;
+    next += B_ref_ * r;
+    X.swap(next);
+  }
+  return out;
+}
+
+std::complex<double> ClosedLoop::loop_gain(double frequency_hz) const {
+  const int n = nx_ + nz_;
+  const std::complex<double> z = std::polar(1.0, 2 * pi * frequency_hz * plant_.period_s);
+  Eigen::MatrixXcd M = -open_A_.cast<std::complex<double>>();
+  M.diagonal().array() += z;
+  const Eigen::VectorXcd s = M.partialPivLu().solve(open_B_.cast<std::complex<double>>());
+  std::complex<double> g = 0;
+  for (int i = 0; i < n; ++i) g += open_C_[i] * s[i];
+  // The loop closes with v = output delayed one period, as positive feedback.
+  return -g / z;
+}
+
+LoopMargins ClosedLoop::margins() const {
+  LoopMargins m;
+  const double nyquist = 0.5 / plant_.period_s;
+  const int points = 300;
+  const double f0 = 0.01;
+  std::vector<double> f(points);
+  std::vector<std::complex<double>> L(points);
+  for (int i = 0; i < points; ++i) {
+    f[i] = f0 * std::pow(0.999 * nyquist / f0, double(i) / (points - 1));
+    L[i] = loop_gain(f[i]);
+  }
+  double gm = 1e9, pm = 1e9, dm = 1e9;
+  for (int i = 1; i < points; ++i) {
+    const double a0 = std::abs(L[i - 1]), a1 = std::abs(L[i]);
+    if ((a0 - 1) * (a1 - 1) <= 0 && a0 != a1) {
+      const double t = (1 - a0) / (a1 - a0);
+      const std::complex<double> Lc = L[i - 1] + t * (L[i] - L[i - 1]);
+      const double fc = f[i - 1] + t * (f[i] - f[i - 1]);
+      const double phase_margin = std::abs(std::arg(-Lc));  // distance from -1 in phase, rad
+      pm = std::min(pm, phase_margin * 180 / pi);
+      const double delay = phase_margin / (2 * pi * fc);
+      if (delay < dm) {
+        dm = delay;
+        m.crossover_hz = fc;
+      }
+      m.crossover_found = true;
+    }
+    // Phase crossover: L crosses the negative real axis.
+    if (L[i - 1].imag() * L[i].imag() <= 0 && L[i - 1].imag() != L[i].imag()) {
+      const double t = L[i - 1].imag() / (L[i - 1].imag() - L[i].imag());
+      const double re = L[i - 1].real() + t * (L[i].real() - L[i - 1].real());
+      if (re < 0) gm = std::min(gm, std::abs(20 * std::log10(-re)));
+    }
+  }
+  m.gain_margin_db = gm;
+  m.phase_margin_deg = pm;
+  m.delay_margin_s = dm;
+  return m;
+}
+
+double ClosedLoop::noise_rms_wheel_rad_s(double gyro_sigma_rad_s, double accel_tilt_sigma_rad) const {
+  // Stationary covariance P = sum A^k Q A^k' by doubling.
+  Eigen::Matrix2d S = Eigen::Matrix2d::Zero();
+  S(0, 0) = accel_tilt_sigma_rad * accel_tilt_sigma_rad;
+  S(1, 1) = gyro_sigma_rad_s * gyro_sigma_rad_s;
+  Eigen::MatrixXd P = B_noise_ * S * B_noise_.transpose();
+  Eigen::MatrixXd Ak = A_;
+  for (int i = 0; i < 24; ++i) {
+    P += Ak * P * Ak.transpose();
+    Ak = Ak * Ak;
+  }
+  Eigen::RowVectorXd out = Eigen::RowVectorXd::Zero(nx_ + nz_);
+  out.tail(nz_) = design_.structure == ControllerStructure::cascade_with_motor_speed_pid
+                      ? unit_row(nz_, z_duty)
+                      : applied_;
+  const double var = out * P * out.transpose();
+  return std::sqrt(std::max(0.0, var));
+}
+
+ResponseMetrics evaluate_response(const Response& r, const Scenario& sc, const RobotSpec& spec) {
+  ResponseMetrics m;
+  const auto& req = spec.requirements;
+  const size_t n = r.time_s.size();
+  const double T = n > 1 ? r.time_s[1] - r.time_s[0] : spec.mcu.control_period_s();
+  int last_outside = -1;
+  double opposite = 0, speed_over = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const double tilt = r.tilt_rad[k], speed_error = r.ground_speed_m_s[k] - sc.speed_step_m_s;
+    if (std::fabs(tilt) > req.settling_band_rad || std::fabs(speed_error) > req.settling_band_speed_m_s)
+      last_outside = static_cast<int>(k);
+    m.itae += r.time_s[k] * (settle_abs(tilt / req.settling_band_rad) +
+                             settle_abs(speed_error / req.settling_band_speed_m_s)) * T;
+    m.peak_tilt_rad = std::max(m.peak_tilt_rad, std::fabs(tilt));
+    m.peak_wheel_rad_s = std::max(m.peak_wheel_rad_s, std::fabs(r.wheel_command_rad_s[k]));
+    if (k > 0)
+      m.peak_wheel_accel_rad_s2 =
+          std::max(m.peak_wheel_accel_rad_s2, std::fabs(r.wheel_command_rad_s[k] - r.wheel_command_rad_s[k - 1]) / T);
+    m.peak_tilt_setpoint_rad = std::max(m.peak_tilt_setpoint_rad, std::fabs(r.tilt_setpoint_rad[k]));
+    m.peak_torque_N_m = std::max(m.peak_torque_N_m, std::fabs(r.torque_N_m[k]));
+    if (sc.initial_tilt_rad != 0) opposite = std::max(opposite, -tilt * (sc.initial_tilt_rad > 0 ? 1 : -1));
+    if (sc.speed_step_m_s != 0)
+      speed_over = std::max(speed_over, (r.ground_speed_m_s[k] - sc.speed_step_m_s) * (sc.speed_step_m_s > 0 ? 1 : -1));
+  }
+  m.settling_time_s = last_outside < 0 ? 0.0 : (last_outside + 1) * T;
+  if (sc.initial_tilt_rad != 0) m.overshoot_fraction = opposite / std::fabs(sc.initial_tilt_rad);
+  else if (sc.speed_step_m_s != 0) m.overshoot_fraction = speed_over / std::fabs(sc.speed_step_m_s);
+  return m;
+}
+
+}  // namespace upright

@@ -1,0 +1,273 @@
+// Ipopt over log-gains, started from the best points of a coarse grid.
+#include "upright/tuner.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <ostream>
+#include <random>
+
+namespace upright {
+
+namespace {
+
+struct Parameter {
+  const char* name;
+  double CascadeGains::*field;
+  double lo, hi;
+};
+
+std::vector<Parameter> parameters(const RobotSpec& spec) {
+  std::vector<Parameter> p = {
+      {"filter_time_constant_s", &CascadeGains::filter_time_constant_s, 0.05, 5.0},
+      {"rate_lowpass_hz", &CascadeGains::rate_lowpass_hz, 5.0, 150.0},
+      {"speed_kp", &CascadeGains::speed_kp, 1e-3, 5.0},
+      {"speed_ki", &CascadeGains::speed_ki, 1e-4, 20.0},
+      {"angle_kp", &CascadeGains::angle_kp, 0.5, 500.0},
+      {"angle_ki", &CascadeGains::angle_ki, 1.0, 2e4},
+      {"angle_kd", &CascadeGains::angle_kd, 1e-3, 20.0},
+  };
+  if (spec.controller.structure == ControllerStructure::cascade_with_motor_speed_pid) {
+    p.push_back({"motor_kp", &CascadeGains::motor_kp, 1e-3, 10.0});
+    p.push_back({"motor_ki", &CascadeGains::motor_ki, 1e-3, 1e3});
+    p.push_back({"wheel_speed_lowpass_hz", &CascadeGains::wheel_speed_lowpass_hz, 2.0, 150.0});
+  }
+  return p;
+}
+
+CascadeGains gains_of(const std::vector<Parameter>& params, const double* log_values, CascadeGains base) {
+  for (size_t i = 0; i < params.size(); ++i) base.*params[i].field = std::exp(log_values[i]);
+  return base;
+}
+
+double max_violation(const DesignEvaluation& e, const ConstraintValue** worst = nullptr) {
+  double v = -1e300;
+  for (const auto* list : {&e.constraints, &e.settling})
+    for (const auto& c : *list)
+      if (c.value > v) {
+        v = c.value;
+        if (worst) *worst = &c;
+      }
+  return v;
+}
+
+// Deterministic starting points: a seeded random search over the log-gain
+// box, ranked by the nominal loop's spectral radius, then by objective and
+// constraint violation over all corners.
+std::vector<CascadeGains> starting_points(const TuningProblem& problem, int count) {
+  const RobotSpec& spec = problem.spec();
+  const std::vector<Parameter> params = parameters(spec);
+  CascadeGains base;
+  base.filter_time_constant_s = spec.controller.filter_time_constant_s;
+  base.motor_kp = 0.05;
+  base.motor_ki = 1.0;
+  base.wheel_speed_lowpass_hz = 30;
+  std::mt19937_64 engine(20261214);
+  auto unit = [&engine] { return static_cast<double>(engine() >> 11) * 0x1.0p-53; };
+  std::vector<std::pair<double, CascadeGains>> stable;
+  std::vector<double> x(params.size());
+  for (int trial = 0; trial < 4000; ++trial) {
+    for (size_t i = 0; i < params.size(); ++i)
+      x[i] = std::log(params[i].lo) + unit() * (std::log(params[i].hi) - std::log(params[i].lo));
+    const CascadeGains g = gains_of(params, x.data(), base);
+    const double rho = ClosedLoop(problem.plants().front(), make_controller_design(spec, g)).spectral_radius();
+    if (rho < 0.9995) stable.push_back({rho, g});
+  }
+  std::sort(stable.begin(), stable.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (stable.size() > 40) stable.resize(40);
+  std::vector<std::pair<double, CascadeGains>> ranked;
+  for (const auto& s : stable) {
+    const DesignEvaluation e = problem.evaluate(s.second);
+    if (e.finite) ranked.push_back({e.objective + 100 * std::max(0.0, max_violation(e)), s.second});
+  }
+  std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<CascadeGains> out;
+  for (int i = 0; i < count && i < static_cast<int>(ranked.size()); ++i) out.push_back(ranked[i].second);
+  return out;
+}
+
+class GainNlp : public Ipopt::TNLP {
+ public:
+  GainNlp(const TuningProblem& problem, CascadeGains start, std::ostream* progress, int start_index)
+      : problem_(problem), params_(parameters(problem.spec())), base_(start), progress_(progress),
+        start_index_(start_index) {
+    m_ = static_cast<int>(problem.evaluate(start).constraints.size());
+    x0_.resize(params_.size());
+    for (size_t i = 0; i < params_.size(); ++i)
+      x0_[i] = std::log(std::clamp(start.*params_[i].field, params_[i].lo, params_[i].hi));
+    best_x_ = x0_;
+  }
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = static_cast<int>(params_.size());
+    m = m_;
+    nnz_jac = n * m;
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m, Ipopt::Number* gl,
+                       Ipopt::Number* gu) override {
+    for (int i = 0; i < n; ++i) xl[i] = std::log(params_[i].lo), xu[i] = std::log(params_[i].hi);
+    for (int j = 0; j < m; ++j) gl[j] = -1e19, gu[j] = 0.0;
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*, Ipopt::Index,
+                          bool, Ipopt::Number*) override {
+    std::copy(x0_.begin(), x0_.begin() + n, x);
+    return true;
+  }
+
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    const DesignEvaluation& e = at(x, n);
+    f = e.objective;
+    return e.finite;
+  }
+
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
+    if (!differences(x, n)) return false;
+    const double f = at(x, n).objective;
+    for (int i = 0; i < n; ++i) grad[i] = (plus_[i].objective - f) / kStep;
+    return true;
+  }
+
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
+    const DesignEvaluation& e = at(x, n);
+    for (int j = 0; j < m; ++j) g[j] = e.constraints[j].value;
+    return e.finite;
+  }
+
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Index, Ipopt::Index* rows,
+                  Ipopt::Index* cols, Ipopt::Number* values) override {
+    if (!values) {
+      for (int j = 0, k = 0; j < m; ++j)
+        for (int i = 0; i < n; ++i, ++k) rows[k] = j, cols[k] = i;
+      return true;
+    }
+    if (!differences(x, n)) return false;
+    const DesignEvaluation& here = at(x, n);
+    for (int j = 0, k = 0; j < m; ++j)
+      for (int i = 0; i < n; ++i, ++k)
+        values[k] = (plus_[i].constraints[j].value - here.constraints[j].value) / kStep;
+    return true;
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number obj, Ipopt::Number inf_pr,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    if (progress_) fmt::print(*progress_, "  start {} iter {:3d}  objective {:10.4f}  infeasibility {:.2e}\n",
+                              start_index_, iter, obj, inf_pr);
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
+                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
+                         Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    best_x_.assign(x, x + n);
+  }
+
+  CascadeGains result() const { return gains_of(params_, best_x_.data(), base_); }
+  int iterations() const { return iterations_; }
+
+ private:
+  static constexpr double kStep = 1e-5;  // relative change of a gain (forward differences)
+
+  const DesignEvaluation& at(const Ipopt::Number* x, int n) {
+    std::vector<double> key(x, x + n);
+    if (key != cached_x_) {
+      cached_ = problem_.evaluate(gains_of(params_, x, base_));
+      cached_x_ = key;
+    }
+    return cached_;
+  }
+
+  bool differences(const Ipopt::Number* x, int n) {
+    std::vector<double> key(x, x + n);
+    if (key == diff_x_) return diff_ok_;
+    diff_x_ = key;
+    plus_.assign(n, {});
+    diff_ok_ = at(x, n).finite;
+    for (int i = 0; i < n; ++i) {
+      std::vector<double> xp = key;
+      xp[i] += kStep;
+      plus_[i] = problem_.evaluate(gains_of(params_, xp.data(), base_));
+      diff_ok_ = diff_ok_ && plus_[i].finite;
+    }
+    return diff_ok_;
+  }
+
+  const TuningProblem& problem_;
+  std::vector<Parameter> params_;
+  CascadeGains base_;
+  std::ostream* progress_;
+  int start_index_;
+  int m_ = 0;
+  int iterations_ = 0;
+  std::vector<double> x0_, best_x_;
+  std::vector<double> cached_x_, diff_x_;
+  DesignEvaluation cached_;
+  std::vector<DesignEvaluation> plus_;
+  bool diff_ok_ = false;
+};
+
+}  // namespace
+
+TuneResult tune(const RobotSpec& spec, const TuneOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  const TuningProblem problem(spec);
+  const std::vector<CascadeGains> starts = starting_points(problem, options.starts);
+  TuneResult best;
+  double best_score = 1e300;
+  int total_iterations = 0;
+  if (options.progress) fmt::print(*options.progress, "tuning {}: {} parameters, {} robustness corners, {} starts\n",
+                                   spec.name, parameters(spec).size(), problem.plants().size(), starts.size());
+  for (size_t s = 0; s < starts.size(); ++s) {
+    Ipopt::SmartPtr<GainNlp> nlp = new GainNlp(problem, starts[s], options.progress, static_cast<int>(s));
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    app->Options()->SetIntegerValue("print_level", 0);
+    app->Options()->SetStringValue("sb", "yes");
+    app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+    app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+    app->Options()->SetNumericValue("tol", 1e-5);
+    app->Options()->SetNumericValue("acceptable_tol", 1e-3);
+    app->Options()->SetStringValue("mu_strategy", "adaptive");
+    if (app->Initialize() != Ipopt::Solve_Succeeded) continue;
+    app->OptimizeTNLP(nlp);
+    total_iterations += nlp->iterations();
+    const CascadeGains gains = nlp->result();
+    const DesignEvaluation e = problem.evaluate(gains);
+    const ConstraintValue* worst = nullptr;
+    const double violation = max_violation(e, &worst);
+    const double score = (violation > 1e-6 ? 1e6 * violation : 0.0) + e.objective;
+    if (score < best_score && e.finite) {
+      best_score = score;
+      best.gains = gains;
+      best.metrics = e.metrics;
+      best.constraints = e.constraints;
+      best.constraints.insert(best.constraints.end(), e.settling.begin(), e.settling.end());
+      best.feasible = violation <= 1e-6;
+      best.binding = worst ? worst->name + ": " + worst->detail : "";
+    }
+  }
+  best.metrics.iterations = total_iterations;
+  best.metrics.tuning_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (starts.empty()) {
+    best.feasible = false;
+    best.binding = "no stabilising starting point found on the gain grid";
+  }
+  return best;
+}
+
+}  // namespace upright

@@ -1,0 +1,146 @@
+// The tuner's objective and constraints for one set of gains.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "upright/controller_design.hpp"
+#include "upright/tuner.hpp"
+
+namespace upright {
+
+namespace {
+
+// Pull-out torque at a rotor speed, linear between the spec's points.
+double pull_out_torque(const StepperSpec& s, double speed_rad_s) {
+  const auto& c = s.pull_out_curve;
+  speed_rad_s = std::fabs(speed_rad_s);
+  if (speed_rad_s <= c.front().speed_rad_s) return c.front().torque_N_m;
+  for (size_t i = 1; i < c.size(); ++i)
+    if (speed_rad_s <= c[i].speed_rad_s) {
+      const double t = (speed_rad_s - c[i - 1].speed_rad_s) / (c[i].speed_rad_s - c[i - 1].speed_rad_s);
+      return c[i - 1].torque_N_m + t * (c[i].torque_N_m - c[i - 1].torque_N_m);
+    }
+  return c.back().torque_N_m;
+}
+
+// Worst distance outside the settling bands from the required settling time on.
+double settling_excess(const Response& r, const Scenario& sc, const RequirementsSpec& req) {
+  double worst = 0;
+  for (size_t k = 0; k < r.time_s.size(); ++k) {
+    if (r.time_s[k] < req.settling_time_s) continue;
+    worst = std::max({worst, std::fabs(r.tilt_rad[k]) / req.settling_band_rad,
+                      std::fabs(r.ground_speed_m_s[k] - sc.speed_step_m_s) / req.settling_band_speed_m_s});
+  }
+  return worst;
+}
+
+double effort(const Response& r) {
+  double sum = 0;
+  for (size_t k = 1; k < r.wheel_command_rad_s.size(); ++k) {
+    const double d = r.wheel_command_rad_s[k] - r.wheel_command_rad_s[k - 1];
+    sum += d * d;
+  }
+  return sum;
+}
+
+}  // namespace
+
+TuningProblem::TuningProblem(const RobotSpec& spec) : spec_(spec) {
+  for (const Corner& c : robustness_corners(spec)) plants_.push_back(make_loop_plant(c.spec, c.name));
+}
+
+DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
+  DesignEvaluation e;
+  const auto& req = spec_.requirements;
+  const bool stepper = spec_.actuator.type == ActuatorType::stepper;
+  const ControllerDesign design = make_controller_design(spec_, gains);
+  auto add = [&e](std::vector<ConstraintValue>& list, std::string name, double value, std::string detail) {
+    if (!std::isfinite(value)) e.finite = false;
+    list.push_back({std::move(name), value, std::move(detail)});
+  };
+  double peak_wheel = 0, peak_accel = 0, peak_setpoint = 0, torque_ratio = 0;
+  std::string wheel_at, accel_at, setpoint_at, torque_at;
+  for (const LoopPlant& plant : plants_) {
+    const bool nominal = &plant == &plants_.front();
+    const ClosedLoop loop(plant, design);
+    const double rho = loop.spectral_radius();
+    e.metrics.max_spectral_radius = std::max(e.metrics.max_spectral_radius, rho);
+    add(e.constraints, fmt::format("spectral_radius[{}]", plant.corner), (rho - req.max_spectral_radius) * 100,
+        fmt::format("spectral radius {:.5f}, allowed {:.5f}", rho, req.max_spectral_radius));
+    for (const Scenario& sc : req.scenarios) {
+      const Response r = loop.simulate(sc);
+      const ResponseMetrics m = evaluate_response(r, sc, spec_);
+      const std::string where = fmt::format("{} @ {}", sc.name, plant.corner);
+      add(e.settling, fmt::format("settling[{}]", where), m.settling_time_s - req.settling_time_s,
+          fmt::format("settles in {:.3f} s, required {:.3f} s", m.settling_time_s, req.settling_time_s));
+      if (m.settling_time_s > e.metrics.worst_settling_time_s) {
+        e.metrics.worst_settling_time_s = m.settling_time_s;
+        e.metrics.worst_corner = where;
+      }
+      const double excess = settling_excess(r, sc, req);
+      e.objective += (nominal ? 1.0 : 0.5 / (plants_.size() - 1)) * m.itae / sc.duration_s;
+      e.objective += 10.0 * std::max(0.0, excess - 0.7) * std::max(0.0, excess - 0.7);
+      auto track = [&where](double value, double& peak, std::string& at) {
+        if (value > peak) peak = value, at = where;
+      };
+      track(m.peak_wheel_rad_s, peak_wheel, wheel_at);
+      track(m.peak_wheel_accel_rad_s2, peak_accel, accel_at);
+      track(m.peak_tilt_setpoint_rad, peak_setpoint, setpoint_at);
+      const double available = stepper ? pull_out_torque(spec_.actuator.stepper, m.peak_wheel_rad_s) : plant.peak_torque_N_m;
+      track(m.peak_torque_N_m / available, torque_ratio, torque_at);
+      if (nominal) {
+        e.objective += 1e-3 * effort(r);
+        ScenarioMetrics s;
+        s.scenario = sc.name;
+        s.corner = plant.corner;
+        s.settling_time_s = m.settling_time_s;
+        s.overshoot_fraction = m.overshoot_fraction;
+        s.peak_tilt_rad = m.peak_tilt_rad;
+        s.peak_step_rate_hz = m.peak_wheel_rad_s * design.counts_per_rad;
+        s.peak_wheel_accel_rad_s2 = m.peak_wheel_accel_rad_s2;
+        s.peak_torque_fraction = m.peak_torque_N_m / available;
+        e.metrics.nominal.push_back(s);
+      }
+    }
+  }
+  // Headroom: the linear model has no saturation, the real loop does.
+  add(e.constraints, "wheel_speed", peak_wheel / (0.9 * design.max_wheel_speed_rad_s) - 1,
+      fmt::format("peak wheel speed {:.1f} rad/s at {}, limit 90% of {:.1f}", peak_wheel, wheel_at,
+                  design.max_wheel_speed_rad_s));
+  add(e.constraints, "wheel_accel", peak_accel / design.max_wheel_accel_rad_s2 - 1,
+      fmt::format("peak wheel acceleration {:.0f} rad/s^2 at {}, limit {:.0f}", peak_accel, accel_at,
+                  design.max_wheel_accel_rad_s2));
+  add(e.constraints, "tilt_setpoint", peak_setpoint / design.tilt_setpoint_limit_rad - 1,
+      fmt::format("peak tilt set-point {:.2f} deg at {}, limit {:.2f}", peak_setpoint * 180 / pi, setpoint_at,
+                  design.tilt_setpoint_limit_rad * 180 / pi));
+  add(e.constraints, "torque", torque_ratio / 0.8 - 1,
+      fmt::format("peak torque {:.0f}% of what the motor gives at that speed, at {}; limit 80%", 100 * torque_ratio,
+                  torque_at));
+  const ClosedLoop nominal(plants_.front(), design);
+  const LoopMargins mg = nominal.margins();
+  e.metrics.gain_margin_db = mg.gain_margin_db;
+  e.metrics.phase_margin_deg = mg.phase_margin_deg;
+  e.metrics.delay_margin_s = mg.delay_margin_s;
+  e.metrics.crossover_hz = mg.crossover_hz;
+  add(e.constraints, "gain_margin", 1 - mg.gain_margin_db / std::max(1e-9, req.min_gain_margin_db),
+      fmt::format("gain margin {:.2f} dB, required {:.2f}", mg.gain_margin_db, req.min_gain_margin_db));
+  add(e.constraints, "phase_margin", 1 - mg.phase_margin_deg / std::max(1e-9, req.min_phase_margin_rad * 180 / pi),
+      fmt::format("phase margin {:.1f} deg, required {:.1f}", mg.phase_margin_deg, req.min_phase_margin_rad * 180 / pi));
+  add(e.constraints, "delay_margin", 1 - mg.delay_margin_s / std::max(1e-9, req.min_delay_margin_s),
+      fmt::format("delay margin {:.2f} ms, required {:.2f}", 1e3 * mg.delay_margin_s, 1e3 * req.min_delay_margin_s));
+  // Sensor noise through the loop, as a step-rate (or duty) RMS.
+  const auto& imu = spec_.imu;
+  const double bandwidth_hz = 0.5 * imu.sample_rate_hz;
+  const double gyro_sigma = imu.gyro_noise_density_rad_s_per_sqrt_hz * std::sqrt(bandwidth_hz);
+  const double accel_sigma = imu.accel_noise_density_m_s2_per_sqrt_hz * std::sqrt(bandwidth_hz) / standard_gravity_m_s2;
+  const double rms = nominal.noise_rms_wheel_rad_s(gyro_sigma, accel_sigma);
+  e.metrics.noise_rms_step_rate_hz = stepper ? rms * design.counts_per_rad : 100 * rms;
+  const double rms_scale = stepper ? 0.01 * design.max_wheel_speed_rad_s : 0.01;
+  e.objective += 0.1 * (rms / rms_scale) * (rms / rms_scale);
+  if (!std::isfinite(e.objective)) e.finite = false;
+  e.metrics.objective = e.objective;
+  return e;
+}
+
+}  // namespace upright

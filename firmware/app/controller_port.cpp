@@ -1,0 +1,79 @@
+#include "app/controller_port.hpp"
+
+#include "controller.hpp"
+#include "upright_firmware_config.hpp"
+
+namespace upright { namespace fw {
+
+namespace {
+
+namespace gen = UPRIGHT_GENERATED_NAMESPACE;
+
+static_assert(UPRIGHT_GENERATED_DC_MOTOR == UPRIGHT_CONFIG_DC_MOTOR,
+              "the generated controller and the firmware config are for different actuators");
+
+gen::State g_state;
+
+// x / 2^shift rounded to nearest, as int32 (shift may be 0).
+inline int32_t round_shift(int32_t x, uint8_t shift) {
+  return shift == 0 ? x : static_cast<int32_t>((x + (static_cast<int32_t>(1) << (shift - 1))) >> shift);
+}
+
+inline int16_t saturate16(int32_t x) {
+  return x > 32767 ? int16_t(32767) : x < -32767 ? int16_t(-32767) : static_cast<int16_t>(x);
+}
+
+inline int16_t clamp_sub(int16_t value, int16_t zero) {
+  return saturate16(static_cast<int32_t>(value) - zero);
+}
+
+// Tilt (rad x 2^-frac) to 0.1 degree: first to Q12 rad (|tilt| <= pi fits
+// 14 bits), then times 1800/pi in Q4 (9167), so the product stays in 32 bits.
+static_assert(gen::kTiltFractionBits >= 12, "tilt format needs at least 12 fraction bits");
+int16_t tilt_decideg(int32_t tilt) {
+  const int32_t q12 = round_shift(tilt, static_cast<uint8_t>(gen::kTiltFractionBits - 12));
+  return saturate16(round_shift(q12 * 9167, 16));
+}
+
+#if UPRIGHT_CONFIG_DC_MOTOR
+// Duty (full duty x 2^-frac) to PWM counts: to Q8 first, so that times the
+// resolution (<= 255) stays in 32 bits.
+static_assert(gen::kDutyFractionBits >= 8, "duty format needs at least 8 fraction bits");
+int16_t duty_counts(int32_t duty) {
+  const int32_t q8 = round_shift(duty, static_cast<uint8_t>(gen::kDutyFractionBits - 8));
+  return saturate16(round_shift(q8 * static_cast<int32_t>(config::kPwmResolutionCounts), 8));
+}
+#else
+int16_t step_rate(int32_t rate) { return saturate16(round_shift(rate, gen::kStepRateFractionBits)); }
+#endif
+
+}  // namespace
+
+void controller_reset(int32_t gyro_bias_q8) { gen::reset(g_state, gyro_bias_q8); }
+
+ActuatorCommand controller_step(const ImuSample& imu, const int16_t accel_zero[3],
+                                int32_t wheel_left, int32_t wheel_right, const DriveCommand& drive) {
+  gen::Inputs in = gen::Inputs();
+  in.accel_x = clamp_sub(imu.accel[0], accel_zero[0]);
+  in.accel_z = clamp_sub(imu.accel[2], accel_zero[2]);
+  in.gyro_y = imu.gyro[1];
+  in.wheel_counts_left = wheel_left;
+  in.wheel_counts_right = wheel_right;
+  in.speed_command_mm_s = drive.speed_mm_s;
+  in.turn_command_dps = drive.turn_dps;
+  in.command_received = drive.received;
+  const gen::Outputs out = gen::step(g_state, in);
+  ActuatorCommand c;
+#if UPRIGHT_CONFIG_DC_MOTOR
+  c.left = duty_counts(out.duty_left);
+  c.right = duty_counts(out.duty_right);
+#else
+  c.left = step_rate(out.step_rate_left);
+  c.right = step_rate(out.step_rate_right);
+#endif
+  c.tilt_decideg = tilt_decideg(out.tilt);
+  c.enabled = out.motors_enabled;
+  return c;
+}
+
+}}  // namespace upright::fw

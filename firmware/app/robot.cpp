@@ -1,0 +1,269 @@
+#include "app/robot.hpp"
+
+#include <avr/io.h>
+#include <avr/wdt.h>
+
+#include "app/actuators.hpp"
+#include "app/calibration.hpp"
+#include "app/controller_port.hpp"
+#include "board/pins.hpp"
+#include "drivers/battery_adc.hpp"
+#include "drivers/control_timer.hpp"
+#include "drivers/eeprom_store.hpp"
+#include "drivers/mpu6050.hpp"
+#include "drivers/uart.hpp"
+#include "protocol/msp_parser.hpp"
+#include "protocol/msp_service.hpp"
+#include "safety/battery_monitor.hpp"
+#include "safety/detection_bound.hpp"
+#include "safety/health_monitor.hpp"
+#include "safety/led_pattern.hpp"
+#include "safety/link_watchdog.hpp"
+#include "safety/supervisor.hpp"
+#include "storage/tuned_params.hpp"
+#include "upright_firmware_config.hpp"
+
+namespace upright { namespace fw {
+
+namespace {
+
+using namespace config;
+
+const HealthConfig kHealth = {
+    samples_within_ms(kSensorFaultDetectMs, kControlRateHz),
+    samples_within_ms(kSensorFaultDetectMs, kControlRateHz),
+    samples_within_ms(kAccelNormDetectMs, kControlRateHz),
+    samples_within_ms(kSensorFaultDetectMs, kControlRateHz),
+    accel_norm_bound_sq(kAccelLsbPerG, -kAccelNormTolerancePermille),
+    accel_norm_bound_sq(kAccelLsbPerG, kAccelNormTolerancePermille)};
+const SupervisorConfig kSupervisor = {kFallCutoffDecideg, kRearmTiltDecideg,
+                                      samples_within_ms(kRearmHoldMs, kControlRateHz)};
+const BatteryConfig kBattery = {
+    battery_adc_counts(kBatteryCutoffMv, kBatteryDividerPermille, kAdcReferenceMv),
+    battery_adc_counts(kBatteryRecoverMv, kBatteryDividerPermille, kAdcReferenceMv),
+    samples_within_ms(kBatteryTripMs, kControlRateHz)};
+const DriveMapping kDriveMapping = {kRcPitch, kRcRoll, 10};
+
+// Consecutive overrunning steps that count as a fault (one late step, e.g.
+// after an EEPROM write, does not).
+const uint8_t kOverrunFaultSteps = 3;
+// While reads fail, the bus is recovered at most this often (steps).
+const uint8_t kRecoveryIntervalSteps = 25;
+// Received bytes handled per step: two steps' worth at 115200 baud.
+const uint8_t kMaxRxBytesPerStep = 48;
+
+HealthMonitor g_health(kHealth);
+Supervisor g_supervisor(kSupervisor);
+BatteryMonitor g_battery(kBattery);
+LinkWatchdog g_link(samples_within_ms(kLinkTimeoutMs, kControlRateHz));
+GyroCalibration g_gyro_calibration(kCalibrationSamples, kCalibrationStillSpreadLsb);
+AccelCalibration g_accel_calibration;
+MspParser g_parser;
+MspTelemetry g_telemetry;
+MspRequests g_requests;
+TunedParams g_params;
+
+uint8_t g_driver_fault;    // from set-up or recovery: absent, wrong WHO_AM_I
+uint8_t g_recovery_wait;
+uint8_t g_overrun_run;
+uint16_t g_overruns;
+uint16_t g_busy_us;
+uint16_t g_tick;
+bool g_was_armed;
+bool g_calibration_moved;
+ImuSample g_sample;
+
+// The defaults stored for this spec: every row at 100 percent of the
+// generated gain it scales (rows used: pitch = angle loop, vel = speed loop).
+TunedParams default_params() {
+  TunedParams p = TunedParams();
+  const MspPidRow generated = {100, 100, 100};
+  p.pid.row[1] = generated;  // pitch
+  p.pid.row[9] = generated;  // vel
+  return p;
+}
+
+void on_frame(void*, const MspFrame& frame) {
+  uint8_t reply[kMspMaxFrame];
+  const uint8_t n = msp_respond(frame, g_telemetry, g_requests, reply, sizeof(reply));
+  UartTxRing& tx = uart_tx();
+  if (n == 0 || tx.free_space() < n) return;  // whole frames or nothing
+  for (uint8_t i = 0; i < n; ++i) tx.push(reply[i]);
+}
+
+// EEPROM writes take 3.4 ms per changed byte: only while disarmed, with the
+// watchdog fed between bytes.
+struct WatchedEepromStore {
+  EepromStore store;
+  uint8_t read(uint16_t address) const { return store.read(address); }
+  void write(uint16_t address, uint8_t value) {
+    wdt_reset();
+    store.write(address, value);
+  }
+};
+
+// Returns whether the command fields changed this step.
+bool act_on_requests(bool armed) {
+  const bool received = g_requests.rc_received;
+  if (received) {
+    g_link.command_received();
+    g_requests.rc_received = false;
+  }
+  if (g_requests.pid_received) {
+    g_params.pid = g_requests.pid;
+    g_requests.pid_received = false;
+  }
+  if (g_requests.acc_calibration && !armed) {
+    g_accel_calibration.start();
+    g_requests.acc_calibration = false;
+  }
+  if (g_requests.eeprom_write && !armed) {
+    WatchedEepromStore eeprom;
+    store_tuned_params(eeprom, kConfigId, g_params);
+    g_requests.eeprom_write = false;
+  }
+  return received;
+}
+
+DriveCommand drive_command(bool received) {
+  const DriveDemand d = drive_demand(g_requests.rc, g_link.fresh(), kDriveMapping);
+  DriveCommand c;
+  c.speed_mm_s = static_cast<int16_t>(static_cast<int32_t>(d.forward) * kMaxSpeedMmS / 500);
+  // Stick right (roll above centre) turns clockwise: a negative turn rate.
+  c.turn_dps = static_cast<int16_t>(-static_cast<int32_t>(d.turn) * kMaxTurnDps / 500);
+  c.received = received && g_link.fresh();
+  return c;
+}
+
+// The burst read, with bus recovery while reads fail or the sensor is missing.
+bool read_sensor(uint8_t* image) {
+  if (g_driver_fault == kFaultNone && mpu6050_read_image(image)) {
+    g_recovery_wait = 0;
+    return true;
+  }
+  if (g_recovery_wait == 0) {
+    g_driver_fault = mpu6050_recover();
+    g_recovery_wait = kRecoveryIntervalSteps;
+  } else {
+    --g_recovery_wait;
+  }
+  return false;
+}
+
+uint8_t system_fault(bool battery_low) {
+  uint8_t f = battery_low ? uint8_t(kFaultLowBattery) : uint8_t(kFaultNone);
+  if (g_overrun_run >= kOverrunFaultSteps) f = worse_fault(f, kFaultOverrun);
+  if (!g_gyro_calibration.done() && g_calibration_moved) f = worse_fault(f, kFaultCalibration);
+  return f;
+}
+
+uint16_t motor_channel(int16_t command, int32_t full_scale) {
+  return static_cast<uint16_t>(1500 + static_cast<int32_t>(command) * 500 / full_scale);
+}
+
+void refresh_telemetry(const ActuatorCommand& c, bool armed) {
+  MspStatus& s = g_telemetry.status;
+  s.cycle_time_us = g_busy_us;
+  s.i2c_errors = g_health.i2c_errors();
+  s.sensors = g_driver_fault == kFaultNone ? kMspSensorAcc : 0;
+  s.flags = kMspFlagAngleMode | (armed ? kMspFlagArmed : 0);
+  s.fault_code = g_supervisor.fault_code();
+  for (uint8_t i = 0; i < 3; ++i) {
+    g_telemetry.raw_imu.acc[i] = g_sample.accel[i];
+    g_telemetry.raw_imu.gyro[i] = g_sample.gyro[i];
+  }
+#if UPRIGHT_CONFIG_DC_MOTOR
+  const int32_t full = kPwmResolutionCounts;
+#else
+  const int32_t full = kMaxStepRateHz;
+#endif
+  g_telemetry.motor.value[0] = motor_channel(actuators_commanded_left(), full);
+  g_telemetry.motor.value[1] = motor_channel(actuators_commanded_right(), full);
+  const bool fresh = g_link.fresh();
+  for (uint8_t i = 0; i < kMspChannels; ++i) {
+    g_telemetry.rc.value[i] = fresh ? g_requests.rc.value[i] : kMspRcCentre;
+  }
+  g_telemetry.attitude.pitch_decideg = c.tilt_decideg;
+  g_telemetry.pid = g_params.pid;
+}
+
+void serve_link() {
+  msp_poll(uart_rx(), g_parser, kMaxRxBytesPerStep, on_frame, 0);
+  uart_kick();
+}
+
+}  // namespace
+
+void robot_init() {
+  DDRB |= pins::kLed;
+  actuators_init();
+  actuators_apply(0, 0, false);
+  WatchedEepromStore eeprom;
+  load_tuned_params(eeprom, kConfigId, default_params(), g_params);
+  g_telemetry.ident.version = 230;     // MultiWii 2.3 protocol level, as EZ-GUI expects
+  g_telemetry.ident.multitype = 3;     // QUADX: what BalancingWii reports
+  g_telemetry.ident.msp_version = 0;
+  g_telemetry.ident.capability = 0;
+  for (uint8_t i = 0; i < kMspChannels; ++i) {
+    g_requests.rc.value[i] = kMspRcCentre;
+    g_telemetry.motor.value[i] = 1000;
+  }
+  g_driver_fault = mpu6050_init();
+  controller_reset(0);
+}
+
+void robot_step(uint8_t missed_ticks) {
+  if (missed_ticks) {
+    g_overruns = static_cast<uint16_t>(g_overruns + missed_ticks);
+    if (g_overrun_run != 0xFF) ++g_overrun_run;
+  } else {
+    g_overrun_run = 0;
+  }
+  const bool received = act_on_requests(g_supervisor.armed());
+
+  uint8_t image[kMpuImageBytes];
+  const bool read_ok = read_sensor(image);
+  const uint8_t sensor_fault = worse_fault(g_driver_fault, g_health.update(image, read_ok));
+  if (read_ok) {
+    parse_mpu6050_image(image, g_sample);
+    if (!g_gyro_calibration.done()) {
+      const GyroCalibration::Status st = g_gyro_calibration.update(g_sample);
+      if (st == GyroCalibration::kMoved) g_calibration_moved = true;
+      if (st == GyroCalibration::kDone) controller_reset(g_gyro_calibration.bias_q8());
+    }
+    g_accel_calibration.update(g_sample, static_cast<int16_t>(kAccelLsbPerG), g_params.accel_zero);
+  }
+  const bool battery_low = g_battery.update(battery_adc_take());
+  g_link.step();
+
+  // The controller runs on fresh samples only; a failed read holds the last
+  // command until the health monitor trips (within its detection bound).
+  static ActuatorCommand command = ActuatorCommand();
+  if (read_ok) {
+    command = controller_step(g_sample, g_params.accel_zero, actuators_wheel_left(),
+                              actuators_wheel_right(), drive_command(received));
+  }
+  const SupervisorInputs in = {sensor_fault, system_fault(battery_low), g_gyro_calibration.done(),
+                               command.tilt_decideg};
+  const bool armed = g_supervisor.update(in);
+  if (armed && !g_was_armed) {
+    // Fresh integrators after every (re-)arm; the filter re-seeds from gravity.
+    controller_reset(g_gyro_calibration.bias_q8());
+    command = ActuatorCommand();
+  }
+  g_was_armed = armed;
+  const bool enabled = armed && command.enabled;
+  actuators_apply(command.left, command.right, enabled);
+
+  if (led_on(g_supervisor.fault_code(), armed, g_tick, kLedSlotShift)) {
+    PORTB |= pins::kLed;
+  } else {
+    PORTB &= static_cast<uint8_t>(~pins::kLed);
+  }
+  ++g_tick;
+  refresh_telemetry(command, armed);
+  serve_link();
+  g_busy_us = control_timer_elapsed_us();
+}
+
+}}  // namespace upright::fw

@@ -1,0 +1,66 @@
+#include "drivers/control_timer.hpp"
+
+#include <avr/interrupt.h>
+#include <avr/io.h>
+#include <avr/sleep.h>
+
+#include "upright_firmware_config.hpp"
+
+namespace upright { namespace fw {
+
+namespace {
+
+volatile uint8_t g_ticks;  // free-running, written by the interrupt only
+uint8_t g_taken;           // the tick of the step last started
+
+}  // namespace
+
+void control_timer_init(uint8_t clock_select, uint8_t top) {
+  TCCR2A = _BV(WGM21);  // CTC, TOP = OCR2A
+  OCR2A = top;
+  TCNT2 = 0;
+  TIFR2 = _BV(OCF2A);
+  TIMSK2 = _BV(OCIE2A);
+  TCCR2B = clock_select;
+  g_taken = g_ticks;
+}
+
+uint8_t control_timer_wait() {
+  set_sleep_mode(SLEEP_MODE_IDLE);
+  for (;;) {
+    cli();
+    if (g_ticks != g_taken) break;
+    // sei; sleep: the instruction after sei runs before any interrupt, so a
+    // tick cannot slip in between the test and the sleep.
+    sleep_enable();
+    sei();
+    sleep_cpu();
+    sleep_disable();
+  }
+  const uint8_t now = g_ticks;
+  sei();
+  const uint8_t missed = static_cast<uint8_t>(now - g_taken - 1);
+  g_taken = now;
+  return missed;
+}
+
+uint16_t control_timer_elapsed_us() {
+  const uint8_t sreg = SREG;
+  cli();
+  uint8_t periods = static_cast<uint8_t>(g_ticks - g_taken);
+  uint8_t counts = TCNT2;
+  if (TIFR2 & _BV(OCF2A)) {  // a tick is pending behind the cli
+    ++periods;
+    counts = TCNT2;
+  }
+  SREG = sreg;
+  // TCNT2 counts prescaler ticks since the last compare match.
+  const uint32_t us = static_cast<uint32_t>(periods) * config::kControlPeriodUs +
+                      static_cast<uint32_t>(counts) * config::kControlTimerPrescaler /
+                          (config::kClockHz / 1000000ul);
+  return us > 0xFFFFu ? 0xFFFFu : static_cast<uint16_t>(us);
+}
+
+}}  // namespace upright::fw
+
+ISR(TIMER2_COMPA_vect) { ++upright::fw::g_ticks; }

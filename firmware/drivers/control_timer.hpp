@@ -1,0 +1,22 @@
+// The control-step clock: Timer2 in CTC mode raises one interrupt per
+// control period; the main loop sleeps until it and runs one step. A step
+// still running when the next tick comes is an overrun: the ticks it missed
+// are counted, never made up for by running steps back to back.
+#pragma once
+
+#include <stdint.h>
+
+namespace upright { namespace fw {
+
+void control_timer_init(uint8_t clock_select, uint8_t top);
+
+// Sleeps (idle mode: the timers, TWI and UART keep running) until a tick
+// newer than the last one taken. Returns the ticks missed since then
+// (0 when the loop kept up).
+uint8_t control_timer_wait();
+
+// Microseconds since the tick of the current step (more than a period when
+// the step overran): the step's busy time.
+uint16_t control_timer_elapsed_us();
+
+}}  // namespace upright::fw

@@ -1,0 +1,26 @@
+// MPU6050 set-up and the per-step burst read, configured from the spec
+// through the build-time config header.
+#pragma once
+
+#include <stdint.h>
+
+#include "safety/fault_code.hpp"
+#include "safety/health_monitor.hpp"
+
+namespace upright { namespace fw {
+
+// Resets and configures the sensor: wakes it on the gyro PLL, sets sample
+// rate, DLPF, gyro and accelerometer ranges, and checks WHO_AM_I. Returns
+// kFaultNone, kFaultImuAbsent (no acknowledge, or the bus hung) or
+// kFaultImuWrongId.
+uint8_t mpu6050_init();
+
+// The 14-byte burst from ACCEL_XOUT_H; false when the read failed.
+bool mpu6050_read_image(uint8_t* image);
+
+// After failed reads: frees the bus and configures the sensor again
+// (without the 100 ms device reset, so the control loop keeps its rate).
+// Returns what mpu6050_init() returns.
+uint8_t mpu6050_recover();
+
+}}  // namespace upright::fw

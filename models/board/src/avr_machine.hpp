@@ -1,0 +1,52 @@
+// simavr's ATmega328P with a firmware loaded, unpaced (no wall-clock
+// sleeping), and the few operations the virtual parts need.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include <simavr/sim_avr.h>
+#include <simavr/sim_irq.h>
+#include <simavr/sim_cycle_timers.h>
+
+#include "upright/board_pins.hpp"
+
+namespace upright::board {
+
+class AvrMachine {
+ public:
+  // Throws std::runtime_error when the ELF cannot be read.
+  AvrMachine(const std::string& elf_path, double clock_hz, double analog_reference_V);
+  ~AvrMachine();
+  AvrMachine(const AvrMachine&) = delete;
+  AvrMachine& operator=(const AvrMachine&) = delete;
+
+  avr_t* avr() { return avr_; }
+  std::uint64_t cycle() const { return avr_->cycle; }
+  double clock_hz() const { return clock_hz_; }
+  double seconds(std::uint64_t cycles) const { return static_cast<double>(cycles) / clock_hz_; }
+
+  // Runs instructions until the cycle count reaches `target`; false when the
+  // core has stopped (crashed, or slept with interrupts off).
+  bool run_to(std::uint64_t target);
+  bool running() const;
+  std::string state_name() const;
+
+  // The IRQ of a port pin (fires on change, with avr->cycle as the time).
+  avr_irq_t* pin_irq(const AvrPin& pin);
+  void on_pin(const AvrPin& pin, avr_irq_notify_t notify, void* param);
+  // Drives an input pin from outside, as a part on the board would: the
+  // level survives the firmware's writes to that port (pull-up or not).
+  void drive_pin(const AvrPin& pin, int level);
+  // Calls `timer` at absolute cycle `when` (or now, if that has passed).
+  void at_cycle(std::uint64_t when, avr_cycle_timer_t timer, void* param);
+  std::uint8_t data(std::uint16_t address) const { return avr_->data[address]; }
+
+ private:
+  avr_t* avr_ = nullptr;
+  double clock_hz_ = 0;
+  std::map<char, std::pair<std::uint8_t, std::uint8_t>> external_;  // port -> (mask, value)
+};
+
+}  // namespace upright::board

@@ -1,0 +1,196 @@
+// Motor-side pins: A4988 STEP/DIR/ENABLE decoding, TB6612 PWM duty,
+// quadrature encoder lines, and the firmware's debug pin.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "virtual_parts.hpp"
+
+namespace upright::board {
+
+namespace {
+// A4988 datasheet: STEP high and low at least 1 us, DIR set up 200 ns before
+// the STEP rising edge.
+constexpr double kMinStepPulse_s = 1e-6;
+constexpr double kDirSetup_s = 200e-9;
+
+std::uint64_t cycles_of(const AvrMachine& machine, double seconds) {
+  return static_cast<std::uint64_t>(std::ceil(seconds * machine.clock_hz()));
+}
+}  // namespace
+
+// ------------------------------------------------------------------ stepper
+
+StepperPinDecoder::StepperPinDecoder(AvrMachine& machine, const StepperPins& pins, PilCounters& counters)
+    : machine_(machine), pins_(pins), counters_(counters) {
+  // The A4988 carrier pulls ENABLE low: with the AVR pin still an input
+  // after reset, the drivers are on until the firmware drives it high.
+  enable_level_ = 0;
+  for (int i = 0; i < 2; ++i) {
+    wheels_[i].owner = this;
+    wheels_[i].index = i;
+    machine_.on_pin(pins_.step[i], on_step, &wheels_[i]);
+    machine_.on_pin(pins_.dir[i], on_dir, &wheels_[i]);
+  }
+  if (pins_.enable.connected()) machine_.on_pin(pins_.enable, on_enable, this);
+}
+
+std::array<long, 2> StepperPinDecoder::positions() const {
+  return {counters_.steps[0].position, counters_.steps[1].position};
+}
+
+void StepperPinDecoder::on_step(avr_irq_t*, std::uint32_t value, void* param) {
+  auto& wheel = *static_cast<Wheel*>(param);
+  StepperPinDecoder& self = *wheel.owner;
+  StepCounter& counter = self.counters_.steps[wheel.index];
+  const int level = value ? 1 : 0;
+  if (level == wheel.step_level) return;
+  const std::uint64_t now = self.machine_.cycle();
+  const bool had_edge = counter.rising_edges > 0;
+  if (had_edge && now - wheel.step_changed < cycles_of(self.machine_, kMinStepPulse_s)) ++counter.short_pulses;
+  if (level) {
+    if (wheel.dir_changed && now - wheel.dir_changed < cycles_of(self.machine_, kDirSetup_s))
+      ++counter.dir_setup_violations;
+    // The translator counts whatever ENABLE says (A4988 datasheet).
+    counter.position += wheel.dir_level == self.pins_.dir_level_forward[wheel.index] ? 1 : -1;
+    if (!self.enabled()) ++counter.steps_while_disabled;
+    if (!had_edge) counter.first_edge_cycle = now;
+    counter.last_edge_cycle = now;
+    ++counter.rising_edges;
+  }
+  wheel.step_level = level;
+  wheel.step_changed = now;
+}
+
+void StepperPinDecoder::on_dir(avr_irq_t*, std::uint32_t value, void* param) {
+  auto& wheel = *static_cast<Wheel*>(param);
+  const int level = value ? 1 : 0;
+  if (level == wheel.dir_level) return;
+  wheel.dir_level = level;
+  wheel.dir_changed = wheel.owner->machine_.cycle();
+}
+
+void StepperPinDecoder::on_enable(avr_irq_t*, std::uint32_t value, void* param) {
+  static_cast<StepperPinDecoder*>(param)->enable_level_ = value ? 1 : 0;
+}
+
+// ------------------------------------------------------------------ DC motor
+
+HighTimeMeter::HighTimeMeter(AvrMachine& machine, const AvrPin& pin)
+    : machine_(machine), window_start_(machine.cycle()), last_change_(machine.cycle()) {
+  machine_.on_pin(pin, on_change, this);
+}
+
+void HighTimeMeter::on_change(avr_irq_t*, std::uint32_t value, void* param) {
+  auto& self = *static_cast<HighTimeMeter*>(param);
+  const int level = value ? 1 : 0;
+  if (level == self.level_) return;
+  const std::uint64_t now = self.machine_.cycle();
+  if (self.level_) self.high_cycles_ += now - self.last_change_;
+  self.last_change_ = now;
+  self.level_ = level;
+}
+
+double HighTimeMeter::take_fraction() {
+  const std::uint64_t now = machine_.cycle();
+  if (level_) high_cycles_ += now - last_change_;
+  last_change_ = now;
+  const std::uint64_t window = now - window_start_;
+  const double fraction = window ? static_cast<double>(high_cycles_) / static_cast<double>(window) : level_;
+  high_cycles_ = 0;
+  window_start_ = now;
+  return fraction;
+}
+
+PinLevel::PinLevel(AvrMachine& machine, const AvrPin& pin, int initial) : level_(initial) {
+  machine.on_pin(pin, on_change, this);
+}
+
+void PinLevel::on_change(avr_irq_t*, std::uint32_t value, void* param) {
+  static_cast<PinLevel*>(param)->level_ = value ? 1 : 0;
+}
+
+DcPinDecoder::DcPinDecoder(AvrMachine& machine, const DcPins& pins) {
+  for (int i = 0; i < 2; ++i) {
+    pwm_[i] = std::make_unique<HighTimeMeter>(machine, pins.pwm[i]);
+    in1_[i] = std::make_unique<PinLevel>(machine, pins.in1[i], 0);
+    in2_[i] = std::make_unique<PinLevel>(machine, pins.in2[i], 0);
+  }
+  standby_ = std::make_unique<PinLevel>(machine, pins.standby, 0);  // pulled down on the carrier: off
+}
+
+std::array<double, 2> DcPinDecoder::take_duty() {
+  std::array<double, 2> duty{};
+  for (int i = 0; i < 2; ++i) {
+    const double fraction = pwm_[i]->take_fraction();
+    const int in1 = in1_[i]->level(), in2 = in2_[i]->level();
+    const double sign = (in1 && !in2) ? 1.0 : (!in1 && in2) ? -1.0 : 0.0;
+    duty[i] = enabled() ? sign * fraction : 0.0;
+  }
+  return duty;
+}
+
+// ------------------------------------------------------------------ encoder
+
+EncoderLines::EncoderLines(AvrMachine& machine, const AvrPin& a, const AvrPin& b) : machine_(machine), a_(a), b_(b) {
+  put(0);
+}
+
+// Gray code: forward A leads B.
+void EncoderLines::put(long position) {
+  static constexpr int kA[4] = {0, 1, 1, 0};
+  static constexpr int kB[4] = {0, 0, 1, 1};
+  const int phase = static_cast<int>(((position % 4) + 4) % 4);
+  machine_.drive_pin(a_, kA[phase]);
+  machine_.drive_pin(b_, kB[phase]);
+}
+
+void EncoderLines::emit_towards(long counts, std::uint64_t over_cycles) {
+  target_ = counts;
+  const long edges = std::labs(target_ - emitted_);
+  if (edges == 0) return;
+  spacing_ = std::max<std::uint64_t>(1, over_cycles / static_cast<std::uint64_t>(edges));
+  machine_.at_cycle(machine_.cycle() + spacing_, on_timer, this);
+}
+
+avr_cycle_count_t EncoderLines::on_timer(avr_t*, avr_cycle_count_t when, void* param) {
+  auto& self = *static_cast<EncoderLines*>(param);
+  if (self.emitted_ == self.target_) return 0;
+  self.emitted_ += self.target_ > self.emitted_ ? 1 : -1;
+  self.put(self.emitted_);
+  return self.emitted_ == self.target_ ? 0 : when + self.spacing_;
+}
+
+// ------------------------------------------------------------------ debug pin
+
+DebugPinMeter::DebugPinMeter(AvrMachine& machine, const AvrPin& pin, DebugPinStats& stats)
+    : machine_(machine), stats_(stats) {
+  machine_.on_pin(pin, on_change, this);
+}
+
+void DebugPinMeter::on_change(avr_irq_t*, std::uint32_t value, void* param) {
+  auto& self = *static_cast<DebugPinMeter*>(param);
+  const int level = value ? 1 : 0;
+  if (level == self.level_) return;
+  self.level_ = level;
+  const std::uint64_t now = self.machine_.cycle();
+  DebugPinStats& s = self.stats_;
+  if (level) {
+    if (self.has_risen_) {
+      const std::uint64_t period = now - self.rose_;
+      s.min_period_cycles = s.min_period_cycles ? std::min(s.min_period_cycles, period) : period;
+      s.max_period_cycles = std::max(s.max_period_cycles, period);
+    }
+    self.rose_ = now;
+    self.has_risen_ = true;
+  } else if (self.has_risen_) {
+    const std::uint64_t high = now - self.rose_;
+    ++s.pulses;
+    s.min_high_cycles = s.pulses == 1 ? high : std::min(s.min_high_cycles, high);
+    s.max_high_cycles = std::max(s.max_high_cycles, high);
+    self.high_sum_ += static_cast<double>(high);
+    s.mean_high_cycles = self.high_sum_ / static_cast<double>(s.pulses);
+  }
+}
+
+}  // namespace upright::board

@@ -1,0 +1,298 @@
+// The lock-step loop: run the AVR for one window, hand what its pins did to
+// the plant, step the plant to the end of the window, feed the sensor.
+#include "upright/pil_board.hpp"
+
+#include <chrono>
+#include <ctime>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include <simavr/avr_adc.h>
+#include <simavr/avr_twi.h>
+#include <simavr/avr_uart.h>
+#include <simavr/sim_io.h>
+#include <simavr/sim_vcd_file.h>
+
+#include "avr_machine.hpp"
+#include "virtual_parts.hpp"
+
+namespace upright {
+
+using board::AvrMachine;
+
+double StepCounter::mean_rate_hz(double clock_hz) const {
+  if (rising_edges < 2 || last_edge_cycle == first_edge_cycle) return 0;
+  return static_cast<double>(rising_edges - 1) * clock_hz / static_cast<double>(last_edge_cycle - first_edge_cycle);
+}
+
+
+class PilBoard::Impl {
+ public:
+  Impl(const RobotSpec& spec, const std::string& elf_path, const PilOptions& options);
+  ~Impl();
+
+  bool run_until(double time_s);
+  void queue_bytes(double at_s, const std::vector<std::uint8_t>& bytes);
+  void set_sensor_faults(const Mpu6050Faults& faults) { twi_->set_faults(faults); }
+  PilRun finish();
+
+  double now_s() const { return machine_.seconds(machine_.cycle()); }
+
+  RobotSpec spec_;
+  PilOptions options_;
+  PilRun record_;
+  AvrMachine machine_;
+  Plant plant_;
+  Mpu6050 chip_;
+  ImuKinematics truth_;
+  std::unique_ptr<board::TwiMpu6050> twi_;
+  std::unique_ptr<board::StepperPinDecoder> stepper_;
+  std::unique_ptr<board::DcPinDecoder> dc_;
+  std::array<std::unique_ptr<board::EncoderLines>, 2> encoders_;
+  std::unique_ptr<board::DebugPinMeter> debug_;
+  std::unique_ptr<board::UartLink> uart_;
+  avr_irq_t* battery_irq_ = nullptr;
+  std::unique_ptr<avr_vcd_t> vcd_;
+
+  std::uint64_t window_cycles_ = 0;
+  std::uint64_t windows_done_ = 0;
+  std::size_t next_fault_ = 0;
+  std::size_t next_battery_ = 0;
+  bool stopped_ = false;
+  std::chrono::steady_clock::duration wall_{};
+  std::clock_t cpu_ticks_ = 0;
+
+ private:
+  bool is_stepper() const { return spec_.actuator.type == ActuatorType::stepper; }
+  void set_battery(double volts);
+  void apply_events(double window_start_s, double window_end_s);
+  void run_window();
+  void record_sample();
+  void open_vcd();
+  void queue_script();
+};
+
+namespace {
+
+Mpu6050Params chip_params(const RobotSpec& spec, std::uint64_t seed) {
+  return Mpu6050Params::from_spec(spec.imu, seed);
+}
+
+}  // namespace
+
+PilBoard::Impl::Impl(const RobotSpec& spec, const std::string& elf_path, const PilOptions& options)
+    : spec_(spec),
+      options_(options),
+      machine_(elf_path, spec.mcu.clock_hz, spec.battery.adc_reference_V),
+      plant_(spec, options.plant),
+      chip_(chip_params(spec, options.sensor_seed)) {
+  if (!(options_.lockstep_period_s > 0) || options_.lockstep_period_s > 1e-3)
+    throw std::invalid_argument("PIL board: the lock-step period must be in (0, 1 ms]");
+  window_cycles_ = static_cast<std::uint64_t>(std::llround(options_.lockstep_period_s * spec.mcu.clock_hz));
+
+  PlantPoint start;
+  start.tilt_rad = options_.initial_tilt_rad;
+  plant_.reset(start);
+  truth_ = plant_.imu_kinematics();
+  chip_.advance_to(0, truth_);
+
+  twi_ = std::make_unique<board::TwiMpu6050>(machine_, chip_, options_.pins.sda, [this] { return truth_; },
+                                             record_.twi, record_.counters);
+  if (is_stepper()) {
+    stepper_ = std::make_unique<board::StepperPinDecoder>(machine_, options_.pins.stepper, record_.counters);
+  } else {
+    dc_ = std::make_unique<board::DcPinDecoder>(machine_, options_.pins.dc);
+    for (int w = 0; w < 2; ++w)
+      encoders_[w] = std::make_unique<board::EncoderLines>(machine_, options_.pins.dc.encoder_a[w],
+                                                           options_.pins.dc.encoder_b[w]);
+  }
+  // In the DC build D7 carries an encoder line: no debug pin there.
+  bool debug_free = options_.pins.debug.connected();
+  for (int w = 0; w < 2 && dc_; ++w)
+    for (const AvrPin& line : {options_.pins.dc.encoder_a[w], options_.pins.dc.encoder_b[w]})
+      if (line.port == options_.pins.debug.port && line.bit == options_.pins.debug.bit) debug_free = false;
+  if (debug_free)
+    debug_ = std::make_unique<board::DebugPinMeter>(machine_, options_.pins.debug, record_.counters.debug_pin);
+  uart_ = std::make_unique<board::UartLink>(machine_, spec.link.baud, record_, options_.link_lost);
+  if (options_.pty) record_.pty_path = uart_->open_pty();
+
+  battery_irq_ = avr_io_getirq(machine_.avr(), AVR_IOCTL_ADC_GETIRQ, ADC_IRQ_ADC0 + options_.pins.battery_adc_channel);
+  set_battery(options_.battery_V.value_or(spec.battery.nominal_V));
+
+  queue_script();
+  if (!options_.vcd_path.empty()) open_vcd();
+}
+
+PilBoard::Impl::~Impl() {
+  if (vcd_) {
+    avr_vcd_stop(vcd_.get());
+    avr_vcd_close(vcd_.get());
+  }
+}
+
+void PilBoard::Impl::queue_bytes(double at_s, const std::vector<std::uint8_t>& bytes) {
+  const auto at_cycle = static_cast<std::uint64_t>(std::llround(std::max(0.0, at_s) * machine_.clock_hz()));
+  for (std::uint8_t b : bytes) uart_->queue(at_cycle, b);
+}
+
+void PilBoard::Impl::queue_script() {
+  for (const RcFrame& frame : options_.drive) queue_bytes(frame.at_s, msp_set_raw_rc(frame.channels));
+  for (const UartBurst& burst : options_.uart) queue_bytes(burst.at_s, burst.bytes);
+  const double byte_s = machine_.seconds(uart_->byte_cycles());
+  for (const RandomBytes& noise : options_.random_bytes) {
+    std::mt19937_64 engine(noise.seed);
+    const auto count = static_cast<long>(std::floor((noise.window.to_s - noise.window.from_s) / byte_s));
+    for (long i = 0; i < count; ++i)
+      queue_bytes(noise.window.from_s + i * byte_s, {static_cast<std::uint8_t>(engine() & 0xFF)});
+  }
+}
+
+void PilBoard::Impl::set_battery(double volts) {
+  // The divider scales the pack to the ADC pin; simavr takes millivolts.
+  const double pin_V = volts / spec_.battery.adc_divider_ratio;
+  avr_raise_irq(battery_irq_, static_cast<std::uint32_t>(std::lround(std::max(0.0, pin_V) * 1000.0)));
+}
+
+void PilBoard::Impl::apply_events(double window_start_s, double window_end_s) {
+  while (next_fault_ < options_.sensor_faults.size() && options_.sensor_faults[next_fault_].at_s < window_end_s)
+    twi_->set_faults(options_.sensor_faults[next_fault_++].faults);
+  while (next_battery_ < options_.battery.size() && options_.battery[next_battery_].at_s < window_end_s)
+    set_battery(options_.battery[next_battery_++].voltage_V);
+  if (options_.push_N_s != 0 && options_.push_at_s >= window_start_s && options_.push_at_s < window_end_s)
+    plant_.push_next_interval(options_.push_N_s);
+}
+
+void PilBoard::Impl::run_window() {
+  const std::uint64_t end_cycle = (windows_done_ + 1) * window_cycles_;
+  const double start_s = machine_.seconds(windows_done_ * window_cycles_);
+  const double end_s = machine_.seconds(end_cycle);
+  apply_events(start_s, end_s);
+  uart_->poll_pty();
+  if (!machine_.run_to(end_cycle)) {
+    stopped_ = true;
+    record_.stop_reason = machine_.state_name();
+    return;
+  }
+
+  PlantInputs inputs;
+  if (stepper_) inputs.microstep_target = stepper_->positions();
+  if (dc_) inputs.duty = dc_->take_duty();
+  const StepResult step = plant_.step_to(end_s, inputs);
+  truth_ = plant_.imu_kinematics();
+  twi_->advance_to(end_s, truth_);
+  if (dc_)
+    for (int w = 0; w < 2; ++w) encoders_[w]->emit_towards(plant_.encoder_counts(w), window_cycles_);
+  ++windows_done_;
+  record_sample();
+  if (step.fallen && !record_.fallen) {
+    record_.fallen = true;
+    record_.fallen_at_s = end_s;
+    if (options_.stop_when_fallen) {
+      stopped_ = true;
+      record_.stop_reason = "fallen";
+    }
+  }
+}
+
+void PilBoard::Impl::record_sample() {
+  PilSample s;
+  s.avr_time_s = now_s();
+  s.plant_time_s = plant_.time_s();
+  s.tilt_rad = plant_.tilt_rad();
+  s.tilt_rate_rad_s = plant_.tilt_rate_rad_s();
+  for (int w = 0; w < 2; ++w) {
+    s.wheel_rad[w] = plant_.wheel_angle_rad(w);
+    s.wheel_rate_rad_s[w] = plant_.wheel_rate_rad_s(w);
+    if (encoders_[w]) s.encoder_counts[w] = encoders_[w]->emitted();
+  }
+  if (stepper_) {
+    s.microsteps = stepper_->positions();
+    s.drivers_enabled = stepper_->enabled();
+  }
+  if (dc_) s.drivers_enabled = dc_->enabled();
+  record_.trajectory.push_back(s);
+}
+
+bool PilBoard::Impl::run_until(double time_s) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
+  const auto target = static_cast<std::uint64_t>(std::llround(time_s * machine_.clock_hz()));
+  while (!stopped_ && windows_done_ * window_cycles_ < target) run_window();
+  wall_ += std::chrono::steady_clock::now() - wall_start;
+  cpu_ticks_ += std::clock() - cpu_start;
+  return !stopped_;
+}
+
+void PilBoard::Impl::open_vcd() {
+  vcd_ = std::make_unique<avr_vcd_t>();
+  avr_t* avr = machine_.avr();
+  if (avr_vcd_init(avr, options_.vcd_path.c_str(), vcd_.get(), 1000) != 0)
+    throw std::runtime_error("PIL board: cannot write VCD '" + options_.vcd_path + "'");
+  auto pin = [&](const AvrPin& p, const char* name) {
+    if (p.connected()) avr_vcd_add_signal(vcd_.get(), machine_.pin_irq(p), 1, name);
+  };
+  if (is_stepper()) {
+    const StepperPins& s = options_.pins.stepper;
+    pin(s.step[0], "step_left");
+    pin(s.dir[0], "dir_left");
+    pin(s.step[1], "step_right");
+    pin(s.dir[1], "dir_right");
+    pin(s.enable, "enable_n");
+  } else {
+    const DcPins& d = options_.pins.dc;
+    pin(d.pwm[0], "pwm_left");
+    pin(d.pwm[1], "pwm_right");
+    pin(d.encoder_a[0], "enc_left_a");
+    pin(d.encoder_b[0], "enc_left_b");
+    pin(d.encoder_a[1], "enc_right_a");
+    pin(d.encoder_b[1], "enc_right_b");
+    pin(d.standby, "standby");
+  }
+  pin(options_.pins.debug, "debug");
+  avr_vcd_add_signal(vcd_.get(), avr_io_getirq(avr, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_STATUS), 8, "twsr");
+  avr_vcd_add_signal(vcd_.get(), avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_OUTPUT), 8, "uart_tx");
+  avr_vcd_add_signal(vcd_.get(), avr_io_getirq(avr, AVR_IOCTL_UART_GETIRQ('0'), UART_IRQ_INPUT), 8, "uart_rx");
+  avr_vcd_start(vcd_.get());
+}
+
+PilRun PilBoard::Impl::finish() {
+  if (vcd_) {
+    avr_vcd_stop(vcd_.get());
+    avr_vcd_close(vcd_.get());
+    vcd_.reset();
+  }
+  if (record_.stop_reason.empty()) record_.stop_reason = "time";
+  record_.counters.cycles = machine_.cycle();
+  record_.simulated_s = now_s();
+  record_.wall_s = std::chrono::duration<double>(wall_).count();
+  record_.speed_ratio = record_.wall_s > 0 ? record_.simulated_s / record_.wall_s : 0;
+  record_.cpu_s = static_cast<double>(cpu_ticks_) / CLOCKS_PER_SEC;
+  return record_;
+}
+
+// ------------------------------------------------------------------ PilBoard
+
+PilBoard::PilBoard(const RobotSpec& spec, const std::string& elf_path, const PilOptions& options)
+    : impl_(std::make_unique<Impl>(spec, elf_path, options)) {}
+PilBoard::~PilBoard() = default;
+
+bool PilBoard::run_until(double time_s) { return impl_->run_until(time_s); }
+void PilBoard::send(const std::vector<std::uint8_t>& bytes) { impl_->queue_bytes(impl_->now_s(), bytes); }
+void PilBoard::send_rc(const std::array<std::uint16_t, 8>& channels) { send(msp_set_raw_rc(channels)); }
+void PilBoard::set_sensor_faults(const Mpu6050Faults& faults) { impl_->set_sensor_faults(faults); }
+double PilBoard::time_s() const { return impl_->now_s(); }
+bool PilBoard::stopped() const { return impl_->stopped_; }
+const PilRun& PilBoard::record() const { return impl_->record_; }
+PilRun PilBoard::finish() { return impl_->finish(); }
+const Mpu6050& PilBoard::sensor() const { return impl_->chip_; }
+const Plant& PilBoard::plant() const { return impl_->plant_; }
+std::uint64_t PilBoard::cycle() const { return impl_->machine_.cycle(); }
+
+PilRun run_pil(const RobotSpec& spec, const std::string& elf_path, const PilOptions& options) {
+  PilBoard board(spec, elf_path, options);
+  board.run_until(options.seconds);
+  return board.finish();
+}
+
+}  // namespace upright

@@ -1,0 +1,151 @@
+// The robot as a Simbody multibody system, built from its spec.
+//
+//   Ground --Planar (x, y, yaw)--> base (massless, at axle height)
+//          base --Pin (pitch)--> body (chassis, battery, boards)
+//          body --Pin--> left wheel, body --Pin--> right wheel
+//   Rolling without slip at both contacts and no lateral slip: three
+//   nonholonomic equations in one constraint element (RollingModel), or
+//   Simbody's NoSlip1D per contact for comparison.
+//   Motor torques act on the wheel pins, so they react on the body.
+//
+// Frames: x forward, y left, z up; the body frame's origin is the axle
+// midpoint. Tilt is the body's pitch about +y (positive: leaning forward).
+// Wheel index 0 is the left wheel (+y), 1 the right. Wheel angles, speeds,
+// microstep positions and motor torques are those of the wheel relative to the
+// body (what the motor shaft and its encoder or step counter see), positive
+// driving the robot forward, for both wheels.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+
+#include "upright/mpu6050.hpp"
+#include "upright/spec.hpp"
+
+namespace upright {
+
+enum class WheelDrive {
+  actuator,  // the spec's actuator: stepper torque law or DC gear motor
+  ideal,     // kinematic wheel: the wheel's acceleration relative to the body is prescribed
+  torque,    // the wheel torque is the input (analysis and tests)
+};
+
+enum class Mount {
+  floor,     // rolling on a flat floor
+  stand,     // body clamped at axle height, wheels spinning free (a bench test)
+};
+
+// Measured on the seed robot (bench/plant and the ringing test): a stepper
+// held half a microstep off its command rings at ~30 Hz with zeta ~0.01.
+enum class PlantIntegrator {
+  semi_explicit_euler_fixed, // default, 1 ms: one evaluation per step; keeps the damping of a
+                             // lightly damped mode (its per-step decay is the exact one to first
+                             // order), ringing within ~8 % over 0.3 s; > 20x real time
+  merson_fixed,              // RK-Merson, 4th order, fixed 2 ms: ringing within 0.2 %; ~2.5x dearer
+  runge_kutta_3_fixed,       // 3rd order, fixed: at 2 ms it over-damps the stepper mode (~25 % in 0.3 s)
+  runge_kutta_merson,        // error controlled (accuracy): reference runs, energy checks
+};
+
+enum class RollingModel {
+  mobility_equations,  // one constraint element: forward, lateral and yaw rolling equations
+  no_slip_1d,          // Simbody NoSlip1D at each contact (+ one lateral): agrees rolling straight,
+                       // but does work when turning (tests/plant/test_energy.cpp); ~1.6x dearer
+};
+
+struct PlantOptions {
+  WheelDrive drive = WheelDrive::actuator;
+  Mount mount = Mount::floor;
+  RollingModel rolling = RollingModel::mobility_equations;
+  bool motors_enabled = true;     // false: drivers off, no motor torque at all
+  bool friction = true;           // stepper damping, DC friction
+  double fallen_angle_rad = 80.0 * 3.14159265358979323846 / 180.0;
+  PlantIntegrator integrator = PlantIntegrator::semi_explicit_euler_fixed;
+  double max_step_s = 1e-3;       // fixed-step integrators: the largest step (each control interval is
+                                  // split into equal steps no longer than this)
+  double accuracy = 1e-6;         // error-controlled integrators
+};
+
+// Held over one control interval (from the current time to step_to's target).
+struct PlantInputs {
+  // Stepper: signed STEP pulse rate per wheel (microsteps per second). The
+  // driver's position advances by whole pulses; evenly spaced pulses make
+  // the commanded rotor angle move linearly over the interval.
+  std::array<double, 2> step_rate_hz{};
+  // Stepper, instead of the rate: the microstep position reached at the end
+  // of the interval (counted step pulses, as the PIL board sees them).
+  std::optional<std::array<long, 2>> microstep_target;
+  // DC gear motor: PWM duty per wheel in [-1, 1] (sign = direction).
+  std::array<double, 2> duty{};
+  // Ideal wheel: wheel acceleration relative to the body.
+  std::array<double, 2> wheel_accel_rad_s2{};
+  // Torque drive: wheel torque from the body.
+  std::array<double, 2> wheel_torque_N_m{};
+};
+
+// What an IMU rigidly mounted on the body at spec.imu.position_m senses, in
+// the body frame (x forward, y left, z up): upright::ImuKinematics of the
+// MPU6050 model (upright/mpu6050.hpp); at rest upright, specific force (0, 0, +g).
+
+struct StepResult {
+  double time_s = 0;
+  bool fallen = false;            // |tilt| reached the fallen angle at some control instant
+};
+
+// The independent coordinates the linear model and initial conditions use.
+struct PlantPoint {
+  double tilt_rad = 0;
+  double tilt_rate_rad_s = 0;
+  std::array<double, 2> wheel_rad{};        // relative to the body
+  std::array<double, 2> wheel_rate_rad_s{}; // relative to the body
+};
+
+class Plant {
+ public:
+  Plant(const RobotSpec& spec, PlantOptions options = {});
+  ~Plant();
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
+
+  // Starts over at time zero in `point`, at rest on the floor at the origin
+  // facing +x (floor mount); the base velocities follow from the rolling
+  // constraints. Commanded microstep positions are set to the rotor's.
+  void reset(const PlantPoint& point);
+
+  // Integrates to `time_s` (the next control instant) with `inputs` held.
+  StepResult step_to(double time_s, const PlantInputs& inputs);
+
+  // A horizontal push on the body at its centre of mass, forward (+x of the
+  // floor), delivered as a constant force over the next step_to interval.
+  void push_next_interval(double impulse_N_s);
+
+  // Sensors and state, at the current time.
+  double time_s() const;
+  double tilt_rad() const;
+  double tilt_rate_rad_s() const;
+  double wheel_angle_rad(int wheel) const;
+  double wheel_rate_rad_s(int wheel) const;
+  double yaw_rad() const;
+  std::array<double, 2> floor_position_m() const;    // axle midpoint
+  long commanded_microsteps(int wheel) const;        // stepper: the driver's position
+  double commanded_angle_rad(int wheel) const;       // stepper: the rotor's magnetic equilibrium now
+  double actual_microsteps(int wheel) const;         // stepper: rotor angle in microsteps
+  long encoder_counts(int wheel) const;              // DC motor with encoder
+  double motor_torque_N_m(int wheel) const;          // on the wheel, from the body
+  ImuKinematics imu_kinematics() const;
+  bool fallen() const;
+  double energy_J() const;                           // kinetic + gravitational
+
+  const RobotSpec& spec() const;
+  const PlantOptions& options() const;
+  double microstep_angle_rad() const;
+
+  // Internal: the Simbody model, for the linearisation in this library.
+  class Model;
+  Model& model();
+
+ private:
+  std::unique_ptr<Model> model_;
+};
+
+}  // namespace upright

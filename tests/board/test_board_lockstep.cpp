@@ -1,0 +1,99 @@
+// The plant and the AVR in one clock, the trace, and the speed figure.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "board_test_support.hpp"
+
+namespace upright::test {
+namespace {
+
+TEST(PilBoardLockstep, PlantAdvancesWithTheAvrClock) {
+  const RobotSpec spec = seed_spec();
+  PilOptions options;
+  options.seconds = 0.3;
+  options.initial_tilt_rad = 5 * pi / 180;
+  options.stop_when_fallen = false;
+  const PilRun run = run_pil(spec, test_firmware(), options);
+
+  ASSERT_EQ(run.trajectory.size(), 300u);
+  for (std::size_t k = 0; k < run.trajectory.size(); ++k) {
+    const PilSample& s = run.trajectory[k];
+    EXPECT_NEAR(s.plant_time_s, (k + 1) * 1e-3, 1e-12);
+    EXPECT_NEAR(s.avr_time_s, s.plant_time_s, 1e-3);
+    EXPECT_GE(s.avr_time_s, s.plant_time_s);
+  }
+  EXPECT_GE(run.counters.cycles, static_cast<std::uint64_t>(0.3 * spec.mcu.clock_hz));
+  EXPECT_LT(run.counters.cycles, static_cast<std::uint64_t>(0.3 * spec.mcu.clock_hz) + 16);
+  // Nobody balances it: held by motors that do not step, the robot topples forward.
+  EXPECT_GT(run.trajectory.back().tilt_rad, options.initial_tilt_rad + 0.05);
+  EXPECT_EQ(run.stop_reason, "time");
+}
+
+TEST(PilBoardLockstep, SensorClockFollowsThePlant) {
+  PilOptions options;
+  options.initial_tilt_rad = 3 * pi / 180;
+  PilBoard board(seed_spec(), test_firmware(), options);
+  run_windows_to(board, 0.050);
+  EXPECT_DOUBLE_EQ(board.sensor().time_s(), board.plant().time_s());
+  EXPECT_DOUBLE_EQ(board.plant().time_s(), 0.050);
+}
+
+TEST(PilBoardLockstep, StopsWhenTheRobotHasFallen) {
+  PilOptions options;
+  options.seconds = 3;
+  options.initial_tilt_rad = 20 * pi / 180;
+  const PilRun run = run_pil(seed_spec(), test_firmware(), options);
+  EXPECT_TRUE(run.fallen);
+  EXPECT_EQ(run.stop_reason, "fallen");
+  EXPECT_LT(run.fallen_at_s, 1.5);
+  EXPECT_NEAR(run.simulated_s, run.fallen_at_s, 1e-3);
+}
+
+TEST(PilBoardLockstep, SpeedRatioIsReported) {
+  PilOptions options;
+  options.seconds = 1.0;
+  options.plant.mount = Mount::stand;
+  options.uart.push_back({0.01, {'s', 0x01, 0xD0, 0x07}});  // 2000 pulses: a second of stepping
+  const PilRun run = run_pil(seed_spec(), test_firmware(), options);
+  EXPECT_NEAR(run.simulated_s, 1.0, 1e-3);
+  EXPECT_GT(run.wall_s, 0);
+  EXPECT_GT(run.speed_ratio, 0);
+  // The 2000 pulses would end after the run: every one so far was counted.
+  const StepCounter& left = run.counters.steps[0];
+  EXPECT_GT(left.rising_edges, 1900u);
+  EXPECT_LT(left.rising_edges, 2000u);
+  EXPECT_EQ(left.position, static_cast<long>(left.rising_edges));
+  // 8000 cycles apart, up to the few cycles of interrupt latency jitter.
+  EXPECT_NEAR(static_cast<double>(left.last_edge_cycle - left.first_edge_cycle),
+              static_cast<double>((left.rising_edges - 1) * 8000u), 4.0);
+  std::ostringstream figure;
+  figure << run.speed_ratio;
+  RecordProperty("speed_ratio_sim_s_per_wall_s", figure.str());
+  std::cout << "PIL speed: " << run.speed_ratio << " simulated s per wall s, "
+            << run.simulated_s / run.cpu_s << " per CPU s (stand, stepping at 2 kHz)\n";
+}
+
+TEST(PilBoardLockstep, WritesAVcdTraceOfThePins) {
+  const auto path = std::filesystem::temp_directory_path() / "upright_pil_board_test.vcd";
+  std::filesystem::remove(path);
+  PilOptions options = bench_options();
+  options.seconds = 0.02;
+  options.vcd_path = path.string();
+  options.uart.push_back({0.001, {'s', 0x01, 10, 0}});
+  const PilRun run = run_pil(seed_spec(), test_firmware(), options);
+  EXPECT_EQ(run.counters.steps[0].rising_edges, 10u);
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  EXPECT_NE(text.str().find("step_left"), std::string::npos);
+  EXPECT_NE(text.str().find("$enddefinitions"), std::string::npos);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace upright::test

@@ -1,0 +1,39 @@
+# Fixed-point analysis, generation and SIL of the generated code.
+set(FIXEDPOINT_TEST_DEFS
+  UPRIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" UPRIGHT_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  UPRIGHT_VERSION_STRING="${PROJECT_VERSION}" UPRIGHT_AVR_GXX="${UPRIGHT_avr_g___PROGRAM}")
+
+add_executable(fixedpoint_tests test_fixed_point_plan.cpp test_generate.cpp)
+target_link_libraries(fixedpoint_tests PRIVATE upright_fixedpoint GTest::gtest_main)
+target_compile_definitions(fixedpoint_tests PRIVATE ${FIXEDPOINT_TEST_DEFS})
+gtest_discover_tests(fixedpoint_tests PROPERTIES LABELS unit)
+
+add_executable(fixedpoint_sil_tests test_sil_open_loop.cpp)
+target_link_libraries(fixedpoint_sil_tests PRIVATE upright_sil_generated upright_fixedpoint GTest::gtest_main)
+target_compile_definitions(fixedpoint_sil_tests PRIVATE ${FIXEDPOINT_TEST_DEFS})
+gtest_discover_tests(fixedpoint_sil_tests PROPERTIES LABELS sil)
+
+# `upright generate --check` on every spec in models/.
+file(GLOB FIXEDPOINT_SPECS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/*.yaml)
+foreach(spec IN LISTS FIXEDPOINT_SPECS)
+  get_filename_component(robot ${spec} NAME_WE)
+  add_test(NAME generate_check_${robot} COMMAND upright generate ${spec} --check)
+  set_tests_properties(generate_check_${robot} PROPERTIES LABELS unit)
+endforeach()
+
+get_property(UPRIGHT_GENERATED_ROBOTS GLOBAL PROPERTY UPRIGHT_GENERATED_ROBOTS)
+# UBSan build of each robot's generated controller (label sil: 10^6 steps).
+foreach(robot IN LISTS UPRIGHT_GENERATED_ROBOTS)
+  string(MAKE_C_IDENTIFIER ${robot} id)
+  set(dir ${PROJECT_SOURCE_DIR}/generated/${robot})
+  add_executable(fixedpoint_overflow_${id} overflow_test.cpp ${dir}/controller.cpp)
+  target_include_directories(fixedpoint_overflow_${id} PRIVATE ${dir})
+  target_compile_definitions(fixedpoint_overflow_${id} PRIVATE ${FIXEDPOINT_TEST_DEFS}
+    UPRIGHT_GENERATED_NAMESPACE=${id} UPRIGHT_GENERATED_ROBOT="${robot}")
+  set_source_files_properties(${dir}/controller.cpp TARGET_DIRECTORY fixedpoint_overflow_${id} PROPERTIES
+    COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/overflow_hooks.hpp")
+  target_compile_options(fixedpoint_overflow_${id} PRIVATE -fsanitize=undefined -fno-sanitize-recover=all -O1)
+  target_link_options(fixedpoint_overflow_${id} PRIVATE -fsanitize=undefined)
+  target_link_libraries(fixedpoint_overflow_${id} PRIVATE upright_fixedpoint GTest::gtest_main)
+  gtest_discover_tests(fixedpoint_overflow_${id} TEST_PREFIX "${id}." PROPERTIES LABELS sil)
+endforeach()

@@ -1,0 +1,129 @@
+// `upright generate`: deterministic, atomic, stale files named; the output
+// holds to the generated-code contract and compiles for the ATmega328P.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace {
+
+using namespace upright;
+using namespace upright::fixedpoint;
+namespace fs = std::filesystem;
+
+GenerationInfo info() {
+  GenerationInfo i;
+  i.tool_version = "test";
+  i.templates_dir = UPRIGHT_TEMPLATES_DIR;
+  i.design_file = "design.yaml";
+  i.design_sha256 = "0";
+  return i;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::path(UPRIGHT_BINARY_DIR) / "fixedpoint-scratch" / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+TEST(Generate, IsDeterministic) {
+  const auto r = test::robot("seed-robot");
+  const Generation a = generate(r.spec, r.gains, info());
+  const Generation b = generate(r.spec, r.gains, info());
+  ASSERT_EQ(a.files.size(), 4u);
+  for (size_t i = 0; i < a.files.size(); ++i) EXPECT_EQ(a.files[i].text, b.files[i].text) << a.files[i].name;
+}
+
+TEST(Generate, WritesKeepsOtherFilesAndReportsStaleOnes) {
+  const auto r = test::robot("seed-robot");
+  const Generation g = generate(r.spec, r.gains, info());
+  const fs::path out = scratch("seed");
+  fs::create_directories(out);
+  std::ofstream(out / "design.yaml") << "kept";
+  EXPECT_EQ(stale_files(out.string(), g.files).size(), 4u);
+  write_generated(out.string(), g.files);
+  EXPECT_TRUE(stale_files(out.string(), g.files).empty());
+  EXPECT_EQ(read(out / "design.yaml"), "kept");
+  std::ofstream(out / "params.hpp", std::ios::app) << "// edited\n";
+  const auto stale = stale_files(out.string(), g.files);
+  ASSERT_EQ(stale.size(), 1u);
+  EXPECT_NE(stale[0].find("params.hpp"), std::string::npos);
+}
+
+TEST(Generate, FailureLeavesTheOldFiles) {
+  const auto r = test::robot("seed-robot");
+  const Generation g = generate(r.spec, r.gains, info());
+  const fs::path out = scratch("atomic");
+  write_generated(out.string(), g.files);
+  const std::string before = read(out / "controller.cpp");
+  // A missing template fails before anything is written.
+  GenerationInfo bad = info();
+  bad.templates_dir = (out / "no-templates").string();
+  EXPECT_THROW(generate(r.spec, r.gains, bad), std::runtime_error);
+  // A design that misses its budget fails in the analysis.
+  RobotSpec tight = r.spec;
+  tight.fixed_point.step_rate_error_budget_hz = 1e-4;
+  EXPECT_THROW(generate(tight, r.gains, info()), FixedPointError);
+  EXPECT_EQ(read(out / "controller.cpp"), before);
+  EXPECT_FALSE(fs::exists(out.parent_path() / ".atomic.new"));
+}
+
+TEST(Generate, CommittedOutputIsFresh) {
+  for (const char* name : {"seed-robot", "dc-encoder-robot"}) {
+    const auto r = test::robot(name);
+    GenerationInfo i = info();
+    i.tool_version = UPRIGHT_VERSION_STRING;
+    i.design_sha256 = sha256_hex(read(test::repo(std::string("generated/") + name + "/design.yaml")));
+    const Generation g = generate(r.spec, r.gains, i);
+    EXPECT_TRUE(stale_files(test::repo(std::string("generated/") + name), g.files).empty())
+        << name << ": run upright generate models/" << name << ".yaml";
+  }
+}
+
+// The contract of ARCHITECTURE.md, on the committed sources.
+TEST(Generate, SourcesUseOnlyStdintAndNoFloatingPoint) {
+  for (const char* name : {"seed-robot", "dc-encoder-robot"}) {
+    for (const char* file : {"controller.hpp", "controller.cpp", "params.hpp"}) {
+      const std::string text = read(test::repo(std::string("generated/") + name + "/" + file));
+      std::string code;  // without // comments
+      std::istringstream lines(text);
+      for (std::string line; std::getline(lines, line);) code += line.substr(0, line.find("//")) + "\n";
+      EXPECT_FALSE(std::regex_search(code, std::regex(R"(\b(float|double|long double)\b)"))) << name << "/" << file;
+      EXPECT_FALSE(std::regex_search(code, std::regex(R"(\b(new|malloc|free|delete)\b)"))) << name << "/" << file;
+      EXPECT_FALSE(std::regex_search(code, std::regex(R"(\d\.\d|\de[-+]?\d)"))) << name << "/" << file;
+      std::smatch m;
+      std::string rest = code;
+      while (std::regex_search(rest, m, std::regex(R"(#include\s*[<"]([^>"]+)[>"])"))) {
+        const std::string inc = m[1];
+        EXPECT_TRUE(inc == "stdint.h" || inc == "params.hpp" || inc == "controller.hpp") << file << ": " << inc;
+        rest = m.suffix();
+      }
+    }
+  }
+}
+
+TEST(Generate, CompilesForTheAtmega328p) {
+  for (const char* name : {"seed-robot", "dc-encoder-robot"}) {
+    const fs::path obj = scratch(std::string(name) + ".o");
+    const std::string cmd = std::string(UPRIGHT_AVR_GXX) +
+                            " -mmcu=atmega328p -std=gnu++14 -Os -Wall -Wextra -Werror -c " +
+                            test::repo(std::string("generated/") + name + "/controller.cpp") + " -o " + obj.string();
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    EXPECT_TRUE(fs::exists(obj));
+  }
+}
+
+}  // namespace

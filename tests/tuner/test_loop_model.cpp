@@ -1,0 +1,93 @@
+// The tuner's linear loop model against the plant's physics and the
+// controller's behaviour.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "upright/linearize.hpp"
+#include "upright/loop_model.hpp"
+#include "upright/spec_loader.hpp"
+
+namespace {
+
+using namespace upright;
+
+RobotSpec seed() { return load_spec(std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml"); }
+
+// A hand-found cascade that balances the seed robot's linear loop.
+CascadeGains balancing_gains() {
+  CascadeGains g;
+  g.filter_time_constant_s = 0.5;
+  g.rate_lowpass_hz = 10;
+  g.angle_kp = 10;
+  g.angle_ki = 500;
+  g.angle_kd = 0.02;
+  g.speed_kp = 0.1;
+  g.speed_ki = 0.05;
+  return g;
+}
+
+TEST(LoopPlant, KeepsThePlantsUnstablePoleAndStepperMode) {
+  const RobotSpec spec = seed();
+  const LoopPlant p = make_loop_plant(spec);
+  const double T = spec.mcu.control_period_s();
+  const LinearModel lm = linearize(spec).forward_submodel();
+  const double unstable = lm.eigenvalues().front().real();
+  ASSERT_GT(unstable, 5.0);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(p.Ad, false);
+  double largest = 0, ringing_hz = 0;
+  for (int i = 0; i < es.eigenvalues().size(); ++i) {
+    const std::complex<double> z = es.eigenvalues()[i];
+    largest = std::max(largest, std::abs(z));
+    if (std::abs(z.imag()) > 1e-6) ringing_hz = std::max(ringing_hz, std::abs(std::arg(z)) / (2 * pi * T));
+  }
+  // Zero-order hold keeps continuous poles s as exp(s T).
+  EXPECT_NEAR(largest, std::exp(unstable * T), 1e-9);
+  // The stepper's magnetic spring stays in the model (about 30 Hz here).
+  EXPECT_GT(ringing_hz, 20.0);
+  EXPECT_LT(ringing_hz, 60.0);
+}
+
+TEST(ClosedLoop, BalancingGainsAreStableAndRecoverFromTenDegrees) {
+  const RobotSpec spec = seed();
+  const LoopPlant p = make_loop_plant(spec);
+  const ClosedLoop loop(p, make_controller_design(spec, balancing_gains()));
+  EXPECT_LT(loop.spectral_radius(), 1.0);
+  Scenario tilt;
+  tilt.name = "tilt";
+  tilt.initial_tilt_rad = 10 * pi / 180;
+  tilt.duration_s = 10;
+  const Response r = loop.simulate(tilt);
+  EXPECT_NEAR(r.tilt_rad.front(), tilt.initial_tilt_rad, 1e-12);
+  EXPECT_LT(std::fabs(r.tilt_rad.back()), 0.1 * pi / 180);
+  const ResponseMetrics m = evaluate_response(r, tilt, spec);
+  EXPECT_LT(m.settling_time_s, tilt.duration_s);
+  EXPECT_GE(m.peak_tilt_rad, tilt.initial_tilt_rad - 1e-9);
+}
+
+TEST(ClosedLoop, ZeroGainsLeaveTheRobotFalling) {
+  const RobotSpec spec = seed();
+  const LoopPlant p = make_loop_plant(spec);
+  CascadeGains none = balancing_gains();
+  none.angle_kp = none.angle_ki = none.angle_kd = 0;
+  const ClosedLoop loop(p, make_controller_design(spec, none));
+  EXPECT_GT(loop.spectral_radius(), 1.0);
+}
+
+TEST(ClosedLoop, PushResponseScalesWithTheImpulse) {
+  const RobotSpec spec = seed();
+  const LoopPlant p = make_loop_plant(spec);
+  const ClosedLoop loop(p, make_controller_design(spec, balancing_gains()));
+  Scenario push;
+  push.push_N_s = 0.1;
+  push.push_at_s = 0.1;
+  push.duration_s = 1;
+  Scenario twice = push;
+  twice.push_N_s = 0.2;
+  const Response a = loop.simulate(push), b = loop.simulate(twice);
+  for (size_t k = 0; k < a.tilt_rad.size(); k += 50) EXPECT_NEAR(b.tilt_rad[k], 2 * a.tilt_rad[k], 1e-12);
+  // Pushed forward above the axle, the body first tips forward over its wheels.
+  EXPECT_GT(a.tilt_rad[static_cast<size_t>(0.11 / spec.mcu.control_period_s())], 0.0);
+}
+
+}  // namespace
