@@ -26,10 +26,10 @@ struct Parameter {
 std::vector<Parameter> parameters(const RobotSpec& spec) {
   std::vector<Parameter> p = {
       {"filter_time_constant_s", &CascadeGains::filter_time_constant_s, 0.05, 5.0},
-      {"rate_lowpass_hz", &CascadeGains::rate_lowpass_hz, 5.0, 150.0},
+      {"rate_lowpass_hz", &CascadeGains::rate_lowpass_hz, 2.0, 150.0},
       {"speed_kp", &CascadeGains::speed_kp, 1e-3, 5.0},
       {"speed_ki", &CascadeGains::speed_ki, 1e-4, 20.0},
-      {"angle_kp", &CascadeGains::angle_kp, 0.5, 500.0},
+      {"angle_kp", &CascadeGains::angle_kp, 0.05, 500.0},
       {"angle_ki", &CascadeGains::angle_ki, 1.0, 2e4},
       {"angle_kd", &CascadeGains::angle_kd, 1e-3, 20.0},
   };

@@ -59,8 +59,8 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
     if (!std::isfinite(value)) e.finite = false;
     list.push_back({std::move(name), value, std::move(detail)});
   };
-  double peak_wheel = 0, peak_accel = 0, peak_setpoint = 0, torque_ratio = 0;
-  std::string wheel_at, accel_at, setpoint_at, torque_at;
+  double peak_wheel = 0, peak_accel = 0, peak_setpoint = 0, torque_ratio = 0, overshoot = 0;
+  std::string wheel_at, accel_at, setpoint_at, torque_at, overshoot_at;
   for (const LoopPlant& plant : plants_) {
     const bool nominal = &plant == &plants_.front();
     const ClosedLoop loop(plant, design);
@@ -87,6 +87,7 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
       track(m.peak_wheel_rad_s, peak_wheel, wheel_at);
       track(m.peak_wheel_accel_rad_s2, peak_accel, accel_at);
       track(m.peak_tilt_setpoint_rad, peak_setpoint, setpoint_at);
+      track(m.overshoot_fraction, overshoot, overshoot_at);
       const double available = stepper ? pull_out_torque(spec_.actuator.stepper, m.peak_wheel_rad_s) : plant.peak_torque_N_m;
       track(m.peak_torque_N_m / available, torque_ratio, torque_at);
       if (nominal) {
@@ -114,6 +115,9 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
   add(e.constraints, "tilt_setpoint", peak_setpoint / design.tilt_setpoint_limit_rad - 1,
       fmt::format("peak tilt set-point {:.2f} deg at {}, limit {:.2f}", peak_setpoint * 180 / pi, setpoint_at,
                   design.tilt_setpoint_limit_rad * 180 / pi));
+  add(e.constraints, "overshoot", overshoot / std::max(1e-9, req.max_overshoot_fraction) - 1,
+      fmt::format("overshoot {:.0f}% at {}, allowed {:.0f}%", 100 * overshoot, overshoot_at,
+                  100 * req.max_overshoot_fraction));
   add(e.constraints, "torque", torque_ratio / 0.8 - 1,
       fmt::format("peak torque {:.0f}% of what the motor gives at that speed, at {}; limit 80%", 100 * torque_ratio,
                   torque_at));
