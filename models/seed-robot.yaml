@@ -63,7 +63,8 @@ imu:
   i2c_clock_hz: 400000        # seed §4.2: "via I2C at 400 KHz"
   gyro_range_dps: 250         # seed §4.2: "±250°/s"
   accel_range_g: 4            # seed §4.2: "±4g"
-  dlpf_cfg: 3                 # estimate: 44 Hz accel / 42 Hz gyro, ~4.9 ms delay; damps the 55 Hz stepper mode
+  dlpf_cfg: 4                 # estimate: 21 Hz accel / 20 Hz gyro, ~8.3 ms delay: attenuates the stepper's
+                              # 30.7 Hz rotor mode (`upright linearize`), which a 42 Hz DLPF leaves in the loop
   sample_rate_hz: 1000        # SMPLRT_DIV 0 with the DLPF on
   position_mm: [0, 0, 105]    # estimate: on the Veroboard, centred over the axle
   gyro_noise_density_dps_per_sqrt_hz: 0.005   # MPU6050 datasheet: 0.005 deg/s/sqrt(Hz)

@@ -7,7 +7,9 @@ add_executable(upright
   cmd_flash.cpp
   build_support.cpp
   cmd_linearize.cpp
-  cmd_simulate.cpp)
+  cmd_simulate.cpp
+  cmd_verify.cpp
+  cmd_pil.cpp)
 target_compile_definitions(upright PRIVATE UPRIGHT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(upright PRIVATE upright_spec upright_cli11 fmt::fmt)
 set_target_properties(upright PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -18,3 +20,5 @@ target_link_libraries(upright PRIVATE upright_avr_build)
 target_compile_definitions(upright PRIVATE UPRIGHT_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware"
   UPRIGHT_AVR_TOOLCHAIN="${PROJECT_SOURCE_DIR}/cmake/avr-toolchain.cmake" UPRIGHT_CMAKE_COMMAND="${CMAKE_COMMAND}")
 target_link_libraries(upright PRIVATE upright_plant)
+target_link_libraries(upright PRIVATE upright_verify upright_sil_generated)
+target_link_libraries(upright PRIVATE upright_board)

@@ -20,5 +20,7 @@ void add_build_command(CLI::App& app);
 void add_flash_command(CLI::App& app);
 void add_linearize_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
+void add_pil_command(CLI::App& app);
+void add_verify_command(CLI::App& app);
 
 }  // namespace upright::cli

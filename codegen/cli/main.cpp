@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   upright::cli::add_flash_command(app);
   upright::cli::add_linearize_command(app);
   upright::cli::add_simulate_command(app);
+  upright::cli::add_pil_command(app);
+  upright::cli::add_verify_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

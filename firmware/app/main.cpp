@@ -27,9 +27,18 @@ int main() {
   // A hung step (never seen: every wait is bounded) resets the robot with
   // its motors off; 60 ms is 30 steps at 500 Hz.
   wdt_enable(WDTO_60MS);
+#if !UPRIGHT_CONFIG_DC_MOTOR
+  DDRD |= pins::kDebugStep;
+#endif
   for (;;) {
     const uint8_t missed = control_timer_wait();
     wdt_reset();
+#if !UPRIGHT_CONFIG_DC_MOTOR
+    PORTD |= pins::kDebugStep;  // two cycles (sbi/cbi) added to the step
+#endif
     robot_step(missed);
+#if !UPRIGHT_CONFIG_DC_MOTOR
+    PORTD &= static_cast<uint8_t>(~pins::kDebugStep);
+#endif
   }
 }

@@ -8,7 +8,7 @@
 //   D4     PD4      right STEP                 left encoder B   (PCINT20)
 //   D5     PD5      right DIR                  PWMB right (OC0B)
 //   D6     PD6      -                          PWMA left  (OC0A)
-//   D7     PD7      -                          right encoder B  (PCINT23)
+//   D7     PD7      debug: high during a step  right encoder B  (PCINT23)
 //   D8     PB0      ENABLE, both drivers, low  AIN1
 //   D9     PB1      MS1, both drivers          AIN2
 //   D10    PB2      MS2                        BIN1
@@ -32,6 +32,9 @@ const uint8_t kLeftStep = _BV(PD2);
 const uint8_t kLeftDir = _BV(PD3);
 const uint8_t kRightStep = _BV(PD4);
 const uint8_t kRightDir = _BV(PD5);
+// Stepper build only (D7 is an encoder line in the DC build): high while the
+// control step runs, so a logic analyser or the PIL board measures its time.
+const uint8_t kDebugStep = _BV(PD7);
 
 // Port B: driver enable, microstep select, LED.
 const uint8_t kStepperEnable = _BV(PB0);  // A4988 ENABLE is active low

@@ -14,7 +14,7 @@ TEST(PilBoardPins, StepPulsesAtAKnownRateBecomeExactMicrostepCounts) {
   const RobotSpec spec = seed_spec();
   PilBoard board(spec, test_firmware(), bench_options());
   run_windows_to(board, 0.002);
-  // 300 pulses at 2 kHz with both DIR lines high: left forward, right (mirrored) back.
+  // 300 pulses at 2 kHz with both DIR lines high: both forward (firmware/board/pins.hpp).
   EXPECT_EQ(exchange(board, {'s', 0x03, 44, 1}, 1, 0.3), (Bytes{'S'}));
   const std::size_t first_burst_end = board.record().trajectory.size();
   // Then 100 with both low.
@@ -23,7 +23,7 @@ TEST(PilBoardPins, StepPulsesAtAKnownRateBecomeExactMicrostepCounts) {
 
   const PilCounters& c = board.record().counters;
   EXPECT_EQ(c.steps[0].position, 300 - 100);
-  EXPECT_EQ(c.steps[1].position, -300 + 100);
+  EXPECT_EQ(c.steps[1].position, 300 - 100);
   for (const StepCounter& wheel : c.steps) {
     EXPECT_EQ(wheel.rising_edges, 400u);
     EXPECT_EQ(wheel.dir_setup_violations, 0u);
@@ -47,9 +47,9 @@ TEST(PilBoardPins, StepPulsesAtAKnownRateBecomeExactMicrostepCounts) {
 
   // The plant got the counted positions and its free rotors followed them.
   EXPECT_EQ(board.plant().commanded_microsteps(0), 200);
-  EXPECT_EQ(board.plant().commanded_microsteps(1), -200);
+  EXPECT_EQ(board.plant().commanded_microsteps(1), 200);
   EXPECT_NEAR(board.plant().actual_microsteps(0), 200, spec.actuator.stepper_driver.microsteps);
-  EXPECT_NEAR(board.plant().actual_microsteps(1), -200, spec.actuator.stepper_driver.microsteps);
+  EXPECT_NEAR(board.plant().actual_microsteps(1), 200, spec.actuator.stepper_driver.microsteps);
 }
 
 TEST(PilBoardPins, StepRateFromEdgeTimeStampsIsExact) {

@@ -42,7 +42,7 @@ TEST(FirmwareConfig, SeedHeaderCarriesTheSpecValues) {
   const std::string h = render_firmware_config(spec, UPRIGHT_TEMPLATES_DIR, "test");
   EXPECT_NE(h.find("kControlTimerTop = 249;"), std::string::npos);
   EXPECT_NE(h.find("kTwiBitRate = 12;"), std::string::npos);
-  EXPECT_NE(h.find("kMpuConfig = 3;"), std::string::npos);           // DLPF_CFG
+  EXPECT_NE(h.find("kMpuConfig = 4;"), std::string::npos);           // DLPF_CFG
   EXPECT_NE(h.find("kMpuAccelConfig = 0x08;"), std::string::npos);    // +-4 g
   EXPECT_NE(h.find("kMpuGyroConfig = 0x00;"), std::string::npos);     // +-250 dps
   EXPECT_NE(h.find("kMpuSampleRateDivider = 0;"), std::string::npos); // 1 kHz

@@ -181,7 +181,7 @@ TEST(Mpu6050Registers, SettingsForTheSeedSpec) {
   const RobotSpec spec = load_spec(UPRIGHT_MODELS_DIR "/seed-robot.yaml");
   const reg::RegisterSettings s = reg::register_settings_for(spec.imu);
   EXPECT_EQ(s.smplrt_div, 0);     // 1 kHz
-  EXPECT_EQ(s.config, 3);         // DLPF_CFG 3
+  EXPECT_EQ(s.config, 4);         // DLPF_CFG 4
   EXPECT_EQ(s.gyro_config, 0x00); // +-250 deg/s
   EXPECT_EQ(s.accel_config, 0x08);// +-4 g
   EXPECT_EQ(s.pwr_mgmt_1, 0x01);  // awake, PLL

@@ -17,13 +17,13 @@ RobotSpec seed() { return load_spec(std::string(UPRIGHT_MODELS_DIR) + "/seed-rob
 // A hand-found cascade that balances the seed robot's linear loop.
 CascadeGains balancing_gains() {
   CascadeGains g;
-  g.filter_time_constant_s = 0.5;
-  g.rate_lowpass_hz = 10;
-  g.angle_kp = 10;
-  g.angle_ki = 500;
-  g.angle_kd = 0.02;
-  g.speed_kp = 0.1;
-  g.speed_ki = 0.05;
+  g.filter_time_constant_s = 0.2;
+  g.rate_lowpass_hz = 5;
+  g.angle_kp = 60;
+  g.angle_ki = 800;
+  g.angle_kd = 0.01;
+  g.speed_kp = 0.03;
+  g.speed_ki = 0.01;
   return g;
 }
 

@@ -332,9 +332,30 @@ Response ClosedLoop::simulate(const Scenario& sc) const {
     out.torque_N_m[k] = y[4];
     next.noalias() = A_ * X;
     next += B_ref_ * r;
+    apply_limits(X, next);
     X.swap(next);
   }
   return out;
+}
+
+// The controller's own limits, as ReferenceController applies them: the
+// integrators clamped, the wheel-speed set-point clamped and slew-limited
+// (the acceleration limit), the dc duty clamped. The plant stays linear.
+void ClosedLoop::apply_limits(const Eigen::VectorXd& X, Eigen::VectorXd& next) const {
+  const ControllerDesign& d = design_;
+  auto clamp = [](double v, double limit) { return std::clamp(v, -limit, limit); };
+  double& speed_integral = next[nx_ + z_speed_integral];
+  speed_integral = clamp(speed_integral, d.tilt_setpoint_limit_rad);
+  double& angle_integral = next[nx_ + z_angle_integral];
+  angle_integral = clamp(angle_integral, d.max_wheel_speed_rad_s);
+  const double previous = X[nx_ + z_wheel];
+  const double max_step = d.max_wheel_accel_rad_s2 * d.period_s;
+  double& wheel = next[nx_ + z_wheel];
+  wheel = previous + clamp(clamp(wheel, d.max_wheel_speed_rad_s) - previous, max_step);
+  if (d.structure == ControllerStructure::cascade_with_motor_speed_pid) {
+    next[nx_ + z_motor_integral] = clamp(next[nx_ + z_motor_integral], 1.0);
+    next[nx_ + z_duty] = clamp(next[nx_ + z_duty], 1.0);
+  }
 }
 
 std::complex<double> ClosedLoop::loop_gain(double frequency_hz) const {

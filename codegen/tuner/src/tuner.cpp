@@ -58,7 +58,8 @@ double max_violation(const DesignEvaluation& e, const ConstraintValue** worst = 
 }
 
 // Deterministic starting points: a seeded random search over the log-gain
-// box, ranked by the nominal loop's spectral radius, then by objective and
+// box; the candidates that stabilise the nominal loop are ranked by their
+// nominal ITAE over the scenarios, the best of those by objective and
 // constraint violation over all corners.
 std::vector<CascadeGains> starting_points(const TuningProblem& problem, int count) {
   const RobotSpec& spec = problem.spec();
@@ -76,11 +77,15 @@ std::vector<CascadeGains> starting_points(const TuningProblem& problem, int coun
     for (size_t i = 0; i < params.size(); ++i)
       x[i] = std::log(params[i].lo) + unit() * (std::log(params[i].hi) - std::log(params[i].lo));
     const CascadeGains g = gains_of(params, x.data(), base);
-    const double rho = ClosedLoop(problem.plants().front(), make_controller_design(spec, g)).spectral_radius();
-    if (rho < 0.9995) stable.push_back({rho, g});
+    const ClosedLoop loop(problem.plants().front(), make_controller_design(spec, g));
+    if (loop.spectral_radius() >= 1.0) continue;
+    double itae = 0;
+    for (const Scenario& sc : spec.requirements.scenarios)
+      itae += evaluate_response(loop.simulate(sc), sc, spec).itae / sc.duration_s;
+    if (std::isfinite(itae)) stable.push_back({itae, g});
   }
   std::sort(stable.begin(), stable.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  if (stable.size() > 40) stable.resize(40);
+  if (stable.size() > 20) stable.resize(20);
   std::vector<std::pair<double, CascadeGains>> ranked;
   for (const auto& s : stable) {
     const DesignEvaluation e = problem.evaluate(s.second);
@@ -177,7 +182,9 @@ class GainNlp : public Ipopt::TNLP {
     best_x_.assign(x, x + n);
   }
 
-  CascadeGains result() const { return gains_of(params_, best_x_.data(), base_); }
+  CascadeGains result() const {
+    return gains_of(params_, best_seen_x_.empty() ? best_x_.data() : best_seen_x_.data(), base_);
+  }
   int iterations() const { return iterations_; }
 
  private:
@@ -188,8 +195,20 @@ class GainNlp : public Ipopt::TNLP {
     if (key != cached_x_) {
       cached_ = problem_.evaluate(gains_of(params_, x, base_));
       cached_x_ = key;
+      remember(key, cached_);
     }
     return cached_;
+  }
+
+  // The interior-point path can leave a good point behind on these
+  // non-smooth requirements: the best design evaluated anywhere is kept
+  // (feasible before infeasible, then the lower objective).
+  void remember(const std::vector<double>& x, const DesignEvaluation& e) {
+    if (!e.finite) return;
+    const double violation = std::max(0.0, max_violation(e));
+    const bool better = best_seen_x_.empty() || violation < best_violation_ - 1e-12 ||
+                        (violation <= best_violation_ + 1e-12 && e.objective < best_objective_);
+    if (better) best_seen_x_ = x, best_violation_ = violation, best_objective_ = e.objective;
   }
 
   bool differences(const Ipopt::Number* x, int n) {
@@ -202,6 +221,7 @@ class GainNlp : public Ipopt::TNLP {
       std::vector<double> xp = key;
       xp[i] += kStep;
       plus_[i] = problem_.evaluate(gains_of(params_, xp.data(), base_));
+      remember(xp, plus_[i]);
       diff_ok_ = diff_ok_ && plus_[i].finite;
     }
     return diff_ok_;
@@ -215,7 +235,8 @@ class GainNlp : public Ipopt::TNLP {
   int m_ = 0;
   int iterations_ = 0;
   std::vector<double> x0_, best_x_;
-  std::vector<double> cached_x_, diff_x_;
+  std::vector<double> cached_x_, diff_x_, best_seen_x_;
+  double best_violation_ = 0, best_objective_ = 0;
   DesignEvaluation cached_;
   std::vector<DesignEvaluation> plus_;
   bool diff_ok_ = false;

@@ -73,7 +73,14 @@ bool AvrMachine::run_to(std::uint64_t target) {
   if (avr_->cycle >= target) return running();
   // A sleeping core jumps to its next timer; this one bounds the jump.
   avr_cycle_timer_register(avr_, target - avr_->cycle, noop_timer, this);
-  while (avr_->cycle < target && running()) avr_run(avr_);
+  if (hook_) {
+    while (avr_->cycle < target && running()) {
+      avr_run(avr_);
+      hook_(avr_, hook_param_);
+    }
+  } else {
+    while (avr_->cycle < target && running()) avr_run(avr_);
+  }
   return running();
 }
 

@@ -42,10 +42,17 @@ class AvrMachine {
   // Calls `timer` at absolute cycle `when` (or now, if that has passed).
   void at_cycle(std::uint64_t when, avr_cycle_timer_t timer, void* param);
   std::uint8_t data(std::uint16_t address) const { return avr_->data[address]; }
+  // Called after every instruction run_to executes (nullptr: none).
+  void set_instruction_hook(void (*hook)(const avr_t*, void*), void* param) {
+    hook_ = hook;
+    hook_param_ = param;
+  }
 
  private:
   avr_t* avr_ = nullptr;
   double clock_hz_ = 0;
+  void (*hook_)(const avr_t*, void*) = nullptr;
+  void* hook_param_ = nullptr;
   std::map<char, std::pair<std::uint8_t, std::uint8_t>> external_;  // port -> (mask, value)
 };
 

@@ -15,6 +15,7 @@
 #include <simavr/sim_vcd_file.h>
 
 #include "avr_machine.hpp"
+#include "function_profiler.hpp"
 #include "virtual_parts.hpp"
 
 namespace upright {
@@ -54,6 +55,7 @@ class PilBoard::Impl {
   std::unique_ptr<board::UartLink> uart_;
   avr_irq_t* battery_irq_ = nullptr;
   std::unique_ptr<avr_vcd_t> vcd_;
+  std::unique_ptr<board::FunctionProfiler> profiler_;
 
   std::uint64_t window_cycles_ = 0;
   std::uint64_t windows_done_ = 0;
@@ -122,6 +124,12 @@ PilBoard::Impl::Impl(const RobotSpec& spec, const std::string& elf_path, const P
 
   queue_script();
   if (!options_.vcd_path.empty()) open_vcd();
+  if (!options_.profile_functions.empty()) {
+    profiler_ = std::make_unique<board::FunctionProfiler>(elf_path, options_.profile_functions, record_.profiles);
+    machine_.set_instruction_hook(
+        [](const avr_t* avr, void* p) { static_cast<board::FunctionProfiler*>(p)->after_instruction(avr); },
+        profiler_.get());
+  }
 }
 
 PilBoard::Impl::~Impl() {

@@ -2,8 +2,11 @@
 // rate: the Simbody plant linearised about upright (with the stepper's
 // magnetic spring or the DC motor's back-EMF), the MPU6050's DLPF lag on each
 // sensed channel, a zero-order hold at the control period, one period of
-// computation delay, and the cascade of ControllerDesign without its
-// saturations. Everything the tuner optimises and reports is computed here.
+// computation delay, and the cascade of ControllerDesign. Its eigenvalues,
+// margins and noise are those of the cascade without its saturations; its
+// scenario simulations apply the controller's clamps and acceleration limit
+// (the plant stays linear). Everything the tuner optimises and reports is
+// computed here.
 #pragma once
 
 #include <complex>
@@ -90,6 +93,8 @@ class ClosedLoop {
   int state_count() const { return static_cast<int>(A_.rows()); }
 
  private:
+  void apply_limits(const Eigen::VectorXd& X, Eigen::VectorXd& next) const;
+
   const LoopPlant& plant_;
   ControllerDesign design_;
   int nx_ = 0, nz_ = 0;

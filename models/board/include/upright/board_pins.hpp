@@ -3,11 +3,11 @@
 // This is the one place that knows the wiring. The defaults mirror
 // firmware/board/pins.hpp (the firmware's Arduino Nano map; that header
 // includes <avr/io.h>, so the host cannot include it): change both together.
-// What the firmware map does not fix, and is assumed here:
-//   - DIR polarity: the motors are mounted mirrored, so the left driver counts
-//     forward with DIR high and the right one with DIR low;
-//   - the debug pin (high while the firmware runs its control step, for the
-//     cycle counters): D7 (PD7), free in the stepper build.
+// As the firmware map and firmware/README.md say:
+//   - DIR high drives a wheel forward on both sides (the mirrored right
+//     motor has one coil's leads swapped in the wiring);
+//   - the debug pin, high while the firmware runs its control step (the
+//     cycle counters): D7 (PD7), stepper build only.
 #pragma once
 
 #include <array>
@@ -25,7 +25,7 @@ struct AvrPin {
 struct StepperPins {
   std::array<AvrPin, 2> step{{{'D', 2}, {'D', 4}}};
   std::array<AvrPin, 2> dir{{{'D', 3}, {'D', 5}}};
-  std::array<int, 2> dir_level_forward{{1, 0}};  // DIR level that counts a step forward
+  std::array<int, 2> dir_level_forward{{1, 1}};  // DIR level that counts a step forward
   AvrPin enable{'B', 0};                          // active low: drivers on while low
 };
 

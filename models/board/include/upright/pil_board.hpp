@@ -94,6 +94,9 @@ struct PilOptions {
   bool stop_when_fallen = true;
   std::string vcd_path;                // GTKWave trace of the board's pins; empty: none
   bool pty = false;                    // connect the UART to a pseudo-terminal too
+  // Firmware functions to time exactly (demangled names without arguments,
+  // e.g. "seed_robot::step", "__vector_11"); see FunctionProfile.
+  std::vector<std::string> profile_functions;
 };
 
 // ---------------------------------------------------------------- the record
@@ -151,6 +154,16 @@ struct DebugPinStats {    // the firmware's debug pin: high during the control s
   std::uint64_t max_period_cycles = 0;
 };
 
+struct FunctionProfile {  // cycles from a function's first instruction through its return,
+  std::string name;       // callees and interrupts taken meanwhile included
+  std::uint32_t address = 0;  // byte address in flash
+  std::uint32_t size = 0;     // bytes
+  std::uint64_t calls = 0;
+  std::uint64_t min_cycles = 0;
+  std::uint64_t max_cycles = 0;
+  double mean_cycles = 0;
+};
+
 struct PilCounters {
   std::uint64_t cycles = 0;
   std::array<StepCounter, 2> steps;
@@ -173,6 +186,7 @@ struct PilRun {
   std::vector<MspReply> msp_replies;
   std::vector<TwiTransaction> twi;
   PilCounters counters;
+  std::vector<FunctionProfile> profiles;  // in the order of PilOptions::profile_functions
   bool fallen = false;
   double fallen_at_s = 0;
   std::string stop_reason;             // "time", "fallen", "avr crashed", "avr done"

@@ -1,0 +1,221 @@
+// upright pil SPEC [--seconds T] [--initial-tilt-deg X] [--push-N-s J] [--push-at-s S]
+//                  [--drive SCRIPT] [--fault NAME] [--fault-at-s S] [--stand]
+//                  [--csv FILE] [--vcd FILE] [--build-dir DIR]
+//
+// Builds the robot's firmware as `upright build` does (incremental), runs
+// the ELF on the PIL board (simavr ATmega328P + MPU6050 + drivers + HC-05 +
+// Simbody plant in lock-step) and reports arming, the fault code, the tilt
+// and the cycle figures. Exit 1 when the robot falls, never arms (without a
+// fault asked for), or its tilt is not within the settling band by the
+// spec's settling time after arming; 2 for bad input.
+//
+// A drive script has one line per stick command, repeated every 100 ms over
+// its window as EZ-GUI does:  FROM_S TO_S PITCH_US ROLL_US  (1000..2000 us,
+// 1500 centred; '#' starts a comment).
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "build_support.hpp"
+#include "commands.hpp"
+#include "upright/pil_board.hpp"
+#include "upright/spec_loader.hpp"
+
+namespace upright::cli {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct PilCliOptions {
+  std::string spec_path, drive_path, fault, csv_path, vcd_path, build_dir, generated_dir;
+  double seconds = 5, initial_tilt_deg = 0, push_N_s = 0, push_at_s = 2.5, fault_at_s = 2.0;
+  bool stand = false;
+};
+
+std::vector<RcFrame> read_drive_script(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Exit{2, "upright pil: cannot read drive script " + path};
+  std::vector<RcFrame> frames;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    line = line.substr(0, line.find('#'));
+    std::istringstream fields(line);
+    double from_s, to_s;
+    int pitch_us, roll_us;
+    if (!(fields >> from_s)) continue;  // blank or comment
+    if (!(fields >> to_s >> pitch_us >> roll_us) || to_s < from_s || pitch_us < 1000 || pitch_us > 2000 ||
+        roll_us < 1000 || roll_us > 2000)
+      throw Exit{2, fmt::format("upright pil: {}:{}: expected FROM_S TO_S PITCH_US ROLL_US (1000..2000)", path, number)};
+    for (double t = from_s; t <= to_s + 1e-9; t += 0.1) {
+      RcFrame f;
+      f.at_s = t;
+      f.channels[0] = static_cast<std::uint16_t>(roll_us);
+      f.channels[1] = static_cast<std::uint16_t>(pitch_us);
+      frames.push_back(f);
+    }
+  }
+  return frames;
+}
+
+// The fault matrix's faults by name, from `at_s` on.
+void apply_fault(const std::string& name, double at_s, const RobotSpec& spec, PilOptions& o) {
+  if (name.empty()) return;
+  Mpu6050Faults f;
+  if (name == "all_zeros") f.all_zeros = true;
+  else if (name == "absent") f.absent = true;
+  else if (name == "wrong_who_am_i") f.who_am_i = 0x70;
+  else if (name == "frozen") f.frozen = true;
+  else if (name == "bus_low") f.sda_held_low = true;
+  else if (name == "gyro_bias") f.extra_gyro_bias_rad_s[1] = 5 * kPi / 180;
+  else if (name == "noise_x10") f.noise_multiplier = 10;
+  else if (name == "low_battery") {
+    o.battery.push_back({at_s, spec.battery.low_cutoff_V - 0.3});
+    return;
+  } else if (name == "link_loss") {
+    o.link_lost.push_back({at_s, o.seconds});
+    return;
+  } else if (name == "line_noise") {
+    o.random_bytes.push_back({{at_s, o.seconds}, 1});
+    return;
+  } else {
+    throw Exit{2, "upright pil: unknown fault '" + name + "'"};
+  }
+  o.sensor_faults.push_back({at_s, f});
+}
+
+struct StatusReply {
+  double time_s = 0;
+  bool armed = false;
+  int fault = 0;
+};
+
+std::vector<StatusReply> statuses(const PilRun& run) {
+  std::vector<StatusReply> out;
+  for (const MspReply& r : run.msp_replies)
+    if (r.command == 101 && !r.error && r.payload.size() == 12)
+      out.push_back({r.time_s, (r.payload[6] & 1) != 0, r.payload[11]});
+  return out;
+}
+
+void write_csv(const std::string& path, const PilRun& run) {
+  std::ofstream out(path);
+  if (!out) throw Exit{2, "upright pil: cannot write " + path};
+  out << "time_s,tilt_deg,tilt_rate_dps,wheel_left_rad,wheel_right_rad,wheel_rate_left_rad_s,"
+         "wheel_rate_right_rad_s,microsteps_left,microsteps_right,drivers_enabled\n";
+  for (const PilSample& s : run.trajectory)
+    out << fmt::format("{:.4f},{:.5f},{:.4f},{:.5f},{:.5f},{:.4f},{:.4f},{},{},{}\n", s.avr_time_s,
+                       s.tilt_rad * 180 / kPi, s.tilt_rate_rad_s * 180 / kPi, s.wheel_rad[0], s.wheel_rad[1],
+                       s.wheel_rate_rad_s[0], s.wheel_rate_rad_s[1], s.microsteps[0], s.microsteps[1],
+                       s.drivers_enabled ? 1 : 0);
+}
+
+double first_enabled_s(const PilRun& run) {
+  for (const PilSample& s : run.trajectory)
+    if (s.drivers_enabled && s.avr_time_s > 0.05) return s.avr_time_s;
+  return -1;
+}
+
+void run_pil_command(const PilCliOptions& c) {
+  const RobotSpec spec = load_spec(c.spec_path);
+  if (!(c.seconds > 0) || c.seconds > 600) throw Exit{2, "upright pil: --seconds must be in (0, 600]"};
+  if (std::fabs(c.initial_tilt_deg) >= 80) throw Exit{2, "upright pil: --initial-tilt-deg must be within +-80"};
+  std::cerr << fmt::format("upright pil {}: building the firmware\n", spec.name);
+  const FirmwareBuild build = build_firmware(c.spec_path, c.generated_dir, c.build_dir, UPRIGHT_TEMPLATES_DIR);
+
+  PilOptions o;
+  o.seconds = c.seconds;
+  o.initial_tilt_rad = c.initial_tilt_deg * kPi / 180;
+  o.push_N_s = c.push_N_s;
+  o.push_at_s = c.push_at_s;
+  o.stop_when_fallen = false;  // see the cut-off act
+  o.plant.mount = c.stand ? Mount::stand : Mount::floor;
+  o.vcd_path = c.vcd_path;
+  if (!c.drive_path.empty()) o.drive = read_drive_script(c.drive_path);
+  apply_fault(c.fault, c.fault_at_s, spec, o);
+  for (double t = 0.05; t < c.seconds; t += 0.1) o.uart.push_back({t, msp_request(101)});
+  const bool stepper = spec.actuator.type == ActuatorType::stepper;
+  std::string ns = spec.name;
+  for (char& ch : ns) ch = ch == '-' ? '_' : ch;
+  o.profile_functions = {ns + "::step", "upright::fw::robot_step"};
+  if (stepper) o.profile_functions.push_back("__vector_11");
+
+  std::cerr << fmt::format("upright pil {}: running {} for {:.1f} s on the {}\n", spec.name, build.elf, c.seconds,
+                           c.stand ? "stand" : "floor");
+  PilBoard board(spec, build.elf, o);
+  for (double t = 1; !board.stopped(); t += 1) {
+    board.run_until(std::min(t, c.seconds));
+    const PilSample& s = board.record().trajectory.back();
+    std::cerr << fmt::format("  t {:5.2f} s  tilt {:6.2f} deg  drivers {}\n", s.avr_time_s, s.tilt_rad * 180 / kPi,
+                             s.drivers_enabled ? "on" : "off");
+    if (t >= c.seconds) break;
+  }
+  const PilRun run = board.finish();
+  if (!c.csv_path.empty()) write_csv(c.csv_path, run);
+
+  const std::vector<StatusReply> status = statuses(run);
+  const StatusReply last = status.empty() ? StatusReply{} : status.back();
+  const double armed_at = first_enabled_s(run);
+  double final_abs_tilt_deg = 0;
+  const double settled_from = armed_at + spec.requirements.settling_time_s;
+  bool settled = armed_at > 0 && settled_from < run.simulated_s;
+  for (const PilSample& s : run.trajectory)
+    if (s.avr_time_s >= settled_from) {
+      final_abs_tilt_deg = std::max(final_abs_tilt_deg, std::fabs(s.tilt_rad) * 180 / kPi);
+      if (std::fabs(s.tilt_rad) > spec.requirements.settling_band_rad) settled = false;
+    }
+  std::cout << fmt::format("upright pil {}: {:.2f} s simulated in {:.2f} s ({:.2f}x real time), stop: {}\n", spec.name,
+                           run.simulated_s, run.wall_s, run.speed_ratio, run.stop_reason);
+  std::cout << fmt::format("  armed at {}  last STATUS: armed {} fault {}  fell {}\n",
+                           armed_at > 0 ? fmt::format("{:.3f} s", armed_at) : "never", last.armed ? "yes" : "no",
+                           last.fault, run.fallen ? fmt::format("yes at {:.2f} s", run.fallen_at_s) : "no");
+  const double period = spec.mcu.clock_hz / spec.mcu.control_rate_hz;
+  for (const FunctionProfile& p : run.profiles)
+    std::cout << fmt::format("  cycles {:<24} calls {:>6} min {:>6} mean {:>8.1f} max {:>6}\n", p.name, p.calls,
+                             p.min_cycles, p.mean_cycles, p.max_cycles);
+  if (run.profiles.size() >= 2)
+    std::cout << fmt::format("  CPU load of the loop at {:.0f} Hz: {:.1f} % mean, {:.1f} % worst\n",
+                             spec.mcu.control_rate_hz, 100 * run.profiles[1].mean_cycles / period,
+                             100.0 * run.profiles[1].max_cycles / period);
+  if (armed_at > 0 && settled_from < run.simulated_s)
+    std::cout << fmt::format("  |tilt| after {:.1f} s of arming: at most {:.2f} deg (band {:.2f})\n",
+                             spec.requirements.settling_time_s, final_abs_tilt_deg,
+                             spec.requirements.settling_band_rad * 180 / kPi);
+  if (run.stop_reason != "time") throw Exit{1, "upright pil: the AVR stopped: " + run.stop_reason};
+  if (run.fallen) throw Exit{1, "upright pil: the robot fell"};
+  if (c.fault.empty()) {
+    if (armed_at < 0) throw Exit{1, fmt::format("upright pil: the firmware never armed (fault {})", last.fault)};
+    if (!c.stand && !settled && settled_from < run.simulated_s)
+      throw Exit{1, "upright pil: the tilt is not within the settling band by the settling time"};
+  }
+}
+
+}  // namespace
+
+void add_pil_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("pil", "Run the firmware ELF on the simulated ATmega328P wired to the simulated robot");
+  auto o = std::make_shared<PilCliOptions>();
+  cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
+  cmd->add_option("--seconds", o->seconds, "simulated time (default 5 s)");
+  cmd->add_option("--initial-tilt-deg", o->initial_tilt_deg,
+                  "initial tilt of the plant, degrees (the firmware arms only within the re-arm angle)");
+  cmd->add_option("--push-N-s", o->push_N_s, "horizontal push on the body's CoM, N s (forward positive)");
+  cmd->add_option("--push-at-s", o->push_at_s, "when the push comes (default 2.5 s)");
+  cmd->add_option("--drive", o->drive_path, "drive script: lines FROM_S TO_S PITCH_US ROLL_US");
+  cmd->add_option("--fault", o->fault,
+                  "all_zeros, absent, wrong_who_am_i, frozen, bus_low, gyro_bias, noise_x10, low_battery, "
+                  "link_loss, line_noise");
+  cmd->add_option("--fault-at-s", o->fault_at_s, "when the fault starts (default 2 s)");
+  cmd->add_flag("--stand", o->stand, "body clamped on a stand, wheels free (bench test)");
+  cmd->add_option("--csv", o->csv_path, "write one row per millisecond to this file");
+  cmd->add_option("--vcd", o->vcd_path, "write a GTKWave trace of the pins to this file");
+  cmd->add_option("--build-dir", o->build_dir, "firmware build folder (default build/avr/<robot>/)");
+  cmd->add_option("--generated", o->generated_dir, "generated controller folder (default generated/<robot>/)");
+  cmd->callback([o] { run_pil_command(*o); });
+}
+
+}  // namespace upright::cli

@@ -1,0 +1,174 @@
+// upright verify SPEC [--level mil|sil|all] [--design FILE] [--csv-dir DIR]
+// mil: every scenario at every robustness corner on the nonlinear plant with
+//      the MPU6050 model and the reference controller, against the spec's
+//      requirements.
+// sil: (a) open loop: the generated code against the reference on random,
+//      extreme and the MIL runs' recorded inputs, every output within its
+//      proved bound; (b) closed loop: the MIL runs with the generated code,
+//      the same requirements, and tilt within the spec's tolerance of MIL.
+// Exit 1 when a requirement fails, 2 on bad input.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "commands.hpp"
+#include "upright/design_file.hpp"
+#include "upright/generate.hpp"
+#include "upright/sha256.hpp"
+#include "upright/sil_closed_loop.hpp"
+#include "upright/spec_loader.hpp"
+#include "upright/verify.hpp"
+
+namespace upright::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using verify::VerifiedRun;
+
+struct VerifyOptions {
+  std::string spec_path, design_path, csv_dir;
+  std::string level = "all";
+};
+
+constexpr double kDeg = 180 / pi;
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_csvs(const std::string& dir, const std::string& level, const std::vector<VerifiedRun>& runs) {
+  if (dir.empty()) return;
+  for (const VerifiedRun& v : runs) {
+    const fs::path path = fs::path(dir) / fmt::format("{}_{}_{}.csv", level, verify::file_name_part(v.run.scenario),
+                                                      verify::file_name_part(v.run.corner));
+    std::ofstream out(path, std::ios::binary);
+    out << verify::mil_csv(v.run);
+    if (!out) throw Exit{2, "upright verify: error: cannot write " + path.string()};
+  }
+  std::cout << fmt::format("wrote {} {} CSV files to {}\n", runs.size(), level, dir);
+}
+
+// The generated code compiled into SIL must be the one this design gives.
+void check_generated_is_fresh(const RobotSpec& spec, const CascadeGains& gains, const std::string& design_path,
+                              const fs::path& generated_dir) {
+  fixedpoint::GenerationInfo info;
+  info.tool_version = UPRIGHT_VERSION;
+  info.templates_dir = UPRIGHT_TEMPLATES_DIR;
+  info.design_file = fs::path(design_path).filename().string();
+  info.design_sha256 = sha256_hex(file_bytes(design_path));
+  fixedpoint::Generation g;
+  try {
+    g = fixedpoint::generate(spec, gains, info);
+  } catch (const fixedpoint::FixedPointError& e) {
+    throw Exit{1, std::string("upright verify: ") + spec.name + ": " + e.what()};
+  }
+  const std::vector<std::string> stale = fixedpoint::stale_files(generated_dir.string(), g.files);
+  if (stale.empty()) return;
+  std::string msg = fmt::format("upright verify: {} is stale for this design (run `upright generate` and rebuild):",
+                                generated_dir.string());
+  for (const auto& f : stale) msg += "\n  " + f;
+  throw Exit{1, msg};
+}
+
+// SIL (a): returns whether every output stayed within its bound.
+bool sil_open_loop(const RobotSpec& spec, const ControllerDesign& design, const std::vector<VerifiedRun>& mil) {
+  const fixedpoint::FixedPointPlan plan = fixedpoint::analyse(spec, design);
+  auto generated = fixedpoint::make_generated_controller(spec.name);
+  std::vector<fixedpoint::SilRun> runs = fixedpoint::make_sil_runs(design, 120000, 42);
+  const std::vector<fixedpoint::SilRun> recorded = verify::recorded_sil_runs(mil);
+  size_t recorded_steps = 0;
+  for (const auto& r : recorded) recorded_steps += r.steps.size();
+  runs.insert(runs.end(), recorded.begin(), recorded.end());
+  std::cerr << fmt::format("sil: open loop on 120000 random/extreme and {} recorded MIL steps\n", recorded_steps);
+  const fixedpoint::SilOpenLoopReport report = fixedpoint::run_sil_open_loop(plan, design, *generated, runs);
+  std::cout << report.text();
+  return report.passed();
+}
+
+// SIL (b): tilt of each SIL run against its MIL twin.
+bool compare_with_mil(const RobotSpec& spec, const std::vector<VerifiedRun>& mil, const std::vector<VerifiedRun>& sil) {
+  const double tolerance = spec.requirements.sil_tilt_tolerance_rad;
+  std::cout << fmt::format("SIL closed loop against MIL: max |tilt difference| (tolerance {:.3f} deg)\n",
+                           tolerance * kDeg);
+  bool ok = true;
+  for (size_t i = 0; i < mil.size() && i < sil.size(); ++i) {
+    const verify::TiltComparison c = verify::compare_tilt(mil[i].run, sil[i].run);
+    const bool within = c.within(tolerance);
+    ok = ok && within;
+    std::cout << fmt::format("  {:<22} {:<40} {:>8.4f} deg at {:6.3f} s{}  {}\n", mil[i].run.scenario,
+                             mil[i].run.corner, c.max_difference_rad * kDeg, c.at_s,
+                             c.same_length ? "" : " (the runs end at different instants: a fall)", within ? "PASS" : "FAIL");
+  }
+  return ok && mil.size() == sil.size();
+}
+
+void run_verify(const VerifyOptions& o) {
+  const RobotSpec spec = load_spec(o.spec_path);
+  const fs::path root = fs::absolute(o.spec_path).parent_path().parent_path();
+  const fs::path generated_dir = root / "generated" / spec.name;
+  const std::string design_path = o.design_path.empty() ? (generated_dir / "design.yaml").string() : o.design_path;
+  if (!fs::exists(design_path))
+    throw Exit{2, design_path + ": no design file; run `upright tune " + o.spec_path + "` first or pass --design"};
+  const DesignFile design_file = read_design_file(design_path);
+  const ControllerDesign design = make_controller_design(spec, design_file.gains);
+  if (!o.csv_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(o.csv_dir, ec);
+    if (ec || !fs::is_directory(o.csv_dir)) throw Exit{2, "upright verify: error: cannot create " + o.csv_dir};
+  }
+  const bool sil = o.level == "sil" || o.level == "all";
+  if (sil) {
+    if (!fixedpoint::make_generated_controller(spec.name))
+      throw Exit{2, "upright verify: " + spec.name + ": its generated controller is not built into this binary"};
+    check_generated_is_fresh(spec, design_file.gains, design_path, generated_dir);
+  }
+  auto progress = [](const std::string& level) {
+    return [level](const std::string& line) { std::cerr << level << ": " << line << '\n'; };
+  };
+
+  std::vector<std::string> failures;
+  const auto reference = [&design] { return std::make_unique<verify::ReferenceLoopController>(design); };
+  const std::vector<VerifiedRun> mil = verify::run_scenarios(spec, reference, {}, progress("mil"));
+  if (o.level != "sil") {
+    std::cout << verify::requirements_table(mil, spec, "MIL");
+    write_csvs(o.csv_dir, "mil", mil);
+    if (!verify::all_passed(mil)) failures.push_back("MIL requirements");
+  }
+  if (sil) {
+    if (!sil_open_loop(spec, design, mil)) failures.push_back("SIL open-loop error bounds");
+    const std::vector<VerifiedRun> sil_runs =
+        verify::run_scenarios(spec, verify::sil_controller_factory(spec, design), {}, progress("sil"));
+    std::cout << verify::requirements_table(sil_runs, spec, "SIL");
+    write_csvs(o.csv_dir, "sil", sil_runs);
+    if (!verify::all_passed(sil_runs)) failures.push_back("SIL requirements");
+    if (!compare_with_mil(spec, mil, sil_runs)) failures.push_back("SIL tilt against MIL");
+  }
+  if (!failures.empty()) {
+    std::string msg = "upright verify: " + spec.name + " fails:";
+    for (const auto& f : failures) msg += " " + f + ";";
+    msg.pop_back();
+    throw Exit{1, msg};
+  }
+  std::cout << fmt::format("upright verify: {} passes level {}\n", spec.name, o.level);
+}
+
+}  // namespace
+
+void add_verify_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("verify", "Verify the design against the spec's requirements (MIL, SIL)");
+  auto o = std::make_shared<VerifyOptions>();
+  cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
+  cmd->add_option("--level", o->level, "mil, sil or all (default all)")->check(CLI::IsMember({"mil", "sil", "all"}));
+  cmd->add_option("--design", o->design_path, "design file (default generated/<robot>/design.yaml)");
+  cmd->add_option("--csv-dir", o->csv_dir, "write one CSV per run (one row per control instant) into this folder");
+  cmd->callback([o] { run_verify(*o); });
+}
+
+}  // namespace upright::cli

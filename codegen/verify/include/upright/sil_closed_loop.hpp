@@ -1,0 +1,40 @@
+// SIL closed loop: the MIL runs with the generated fixed-point controller in
+// place of the reference, and their tilt trajectories against MIL's.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "upright/fixed_point_plan.hpp"
+#include "upright/sil.hpp"
+#include "upright/verify.hpp"
+
+namespace upright::verify {
+
+class SilLoopController : public LoopController {
+ public:
+  explicit SilLoopController(fixedpoint::SilController controller) : controller_(std::move(controller)) {}
+  void reset(double gyro_bias_lsb) override { controller_.reset(gyro_bias_lsb); }
+  ControllerOutputs step(const ControllerInputs& in) override { return controller_.step(in); }
+
+ private:
+  fixedpoint::SilController controller_;
+};
+
+// A factory of SIL controllers for spec.name's generated code, built into
+// this binary (upright_sil_generated); throws std::runtime_error when it is not.
+ControllerFactory sil_controller_factory(const RobotSpec& spec, const ControllerDesign& design);
+
+struct TiltComparison {
+  double max_difference_rad = 0;
+  double at_s = 0;
+  size_t compared = 0;
+  bool same_length = true;   // both ended at the same instant (run to the end, or fell at the same step)
+  bool within(double tolerance_rad) const { return same_length && max_difference_rad <= tolerance_rad; }
+};
+TiltComparison compare_tilt(const MilRun& mil, const MilRun& sil);
+
+// The MIL runs' recorded controller inputs, as SIL open-loop vectors.
+std::vector<fixedpoint::SilRun> recorded_sil_runs(const std::vector<VerifiedRun>& runs);
+
+}  // namespace upright::verify

@@ -1,0 +1,225 @@
+#include "upright/mil.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "upright/actuator_laws.hpp"
+#include "upright/loop_model.hpp"
+#include "upright/mpu6050.hpp"
+
+namespace upright::verify {
+
+namespace {
+
+bool is_stepper(const RobotSpec& spec) { return spec.actuator.type == ActuatorType::stepper; }
+
+// The raw inputs a firmware reads at a control instant.
+ControllerInputs read_inputs(const Mpu6050& imu, const Plant& plant, bool stepper) {
+  const Mpu6050Sample s = imu.latest_sample();
+  ControllerInputs in;
+  in.accel_x = s.accel_counts[0];
+  in.accel_z = s.accel_counts[2];
+  in.gyro_y = s.gyro_counts[1];
+  // The stepper firmware counts the pulses it sends; the dc firmware its encoders.
+  in.wheel_counts_left = static_cast<int32_t>(stepper ? plant.commanded_microsteps(0) : plant.encoder_counts(0));
+  in.wheel_counts_right = static_cast<int32_t>(stepper ? plant.commanded_microsteps(1) : plant.encoder_counts(1));
+  return in;
+}
+
+PlantInputs actuator_inputs(const ControllerOutputs& u) {
+  PlantInputs p;
+  if (!u.motors_enabled) return p;  // step rate 0 holds the rotor; duty 0 coasts
+  p.step_rate_hz = {u.step_rate_left_hz, u.step_rate_right_hz};
+  p.duty = {u.duty_left, u.duty_right};
+  return p;
+}
+
+// The electromagnetic torque on each wheel and what the motor could give at that speed.
+void record_torques(const Plant& plant, const RobotSpec& spec, const ControllerOutputs& applied, MilSample& s) {
+  for (int w = 0; w < 2; ++w) {
+    const double speed = plant.wheel_rate_rad_s(w);
+    if (is_stepper(spec)) {
+      const StepperLaw law = StepperLaw::from_spec(spec.actuator);
+      s.motor_torque_N_m[w] = law.torque_N_m(plant.wheel_angle_rad(w), plant.commanded_angle_rad(w), speed, false);
+      s.available_torque_N_m[w] = law.pull_out_torque_N_m(speed);
+    } else {
+      const DcMotorLaw law = DcMotorLaw::from_spec(spec.actuator);
+      const double duty = applied.motors_enabled ? (w == 0 ? applied.duty_left : applied.duty_right) : 0.0;
+      s.motor_torque_N_m[w] = law.torque_N_m(duty, speed, false);
+      s.available_torque_N_m[w] = std::fabs(law.torque_N_m(s.motor_torque_N_m[w] < 0 ? -1.0 : 1.0, speed, false));
+    }
+  }
+}
+
+MilSample observe(const Plant& plant, const RobotSpec& spec, const ControllerOutputs& applied) {
+  MilSample s;
+  s.time_s = plant.time_s();
+  s.tilt_rad = plant.tilt_rad();
+  s.tilt_rate_rad_s = plant.tilt_rate_rad_s();
+  for (int w = 0; w < 2; ++w) {
+    s.wheel_rad[w] = plant.wheel_angle_rad(w);
+    s.wheel_rate_rad_s[w] = plant.wheel_rate_rad_s(w);
+    if (is_stepper(spec)) {
+      s.commanded_microsteps[w] = plant.commanded_angle_rad(w) / plant.microstep_angle_rad();
+      s.actual_microsteps[w] = plant.actual_microsteps(w);
+    }
+  }
+  const double wheel_rate = 0.5 * (s.wheel_rate_rad_s[0] + s.wheel_rate_rad_s[1]);
+  s.ground_speed_m_s = spec.wheels.radius_m() * (wheel_rate + s.tilt_rate_rad_s);
+  if (applied.motors_enabled) {
+    s.step_rate_hz = {applied.step_rate_left_hz, applied.step_rate_right_hz};
+    s.duty = {applied.duty_left, applied.duty_right};
+  }
+  record_torques(plant, spec, applied, s);
+  return s;
+}
+
+}  // namespace
+
+ImuKinematics held_still_kinematics(double tilt_rad) {
+  ImuKinematics k;
+  k.specific_force_m_s2 = {-standard_gravity_m_s2 * std::sin(tilt_rad), 0.0, standard_gravity_m_s2 * std::cos(tilt_rad)};
+  k.angular_rate_rad_s = {0, 0, 0};
+  return k;
+}
+
+MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
+               LoopController& controller, const MilOptions& options, const std::string& corner) {
+  const double T = spec.mcu.control_period_s();
+  const bool stepper = is_stepper(spec);
+  MilRun run;
+  run.scenario = scenario.name;
+  run.corner = corner;
+  run.period_s = T;
+
+  Plant plant(spec, options.plant);
+  PlantPoint start;
+  start.tilt_rad = scenario.initial_tilt_rad;
+  plant.reset(start);
+  Mpu6050 imu = Mpu6050::configured_from_spec(spec.imu, options.sensor_seed);
+
+  // Calibration: held still, one gyro reading per control period.
+  const ImuKinematics held = held_still_kinematics(scenario.initial_tilt_rad);
+  const long calibration_steps = std::max(1L, std::lround(options.calibration_s / T));
+  double gyro_sum = 0;
+  for (long i = 1; i <= calibration_steps; ++i) {
+    imu.advance_to(i * T, held);
+    gyro_sum += imu.latest_sample().gyro_counts[1];
+  }
+  run.gyro_bias_lsb = gyro_sum / calibration_steps;
+  const double sensor_offset_s = calibration_steps * T;  // the chip's clock ran during calibration
+  controller.reset(run.gyro_bias_lsb);
+
+  const double duration = options.duration_s > 0 ? options.duration_s : scenario.duration_s;
+  const long steps = std::lround(duration / T);
+  const long command_every = std::max(1L, std::lround(options.command_interval_s / T));
+  const bool commanding = scenario.speed_step_m_s != 0;
+  const int16_t speed_command_mm_s = static_cast<int16_t>(std::lround(scenario.speed_step_m_s * 1000));
+  const long push_step = scenario.push_N_s != 0 ? std::lround(scenario.push_at_s / T) : -1;
+  const int push_steps = push_intervals(kPushDuration_s, T);
+
+  ControllerOutputs applied;  // computed one period ago; zero before the first output
+  run.samples.reserve(steps);
+  for (long k = 0; k < steps; ++k) {
+    MilSample s = observe(plant, spec, applied);
+    s.inputs = read_inputs(imu, plant, stepper);
+    if (commanding) {
+      s.inputs.command_received = k % command_every == 0;
+      s.inputs.speed_command_mm_s = speed_command_mm_s;
+      s.speed_command_m_s = scenario.speed_step_m_s;
+    }
+    s.outputs = controller.step(s.inputs);
+
+    if (push_step >= 0 && k >= push_step && k < push_step + push_steps)
+      plant.push_next_interval(scenario.push_N_s / push_steps);
+    // Instants as k * T, never accumulated, so they do not drift.
+    plant.step_to((k + 1) * T, actuator_inputs(applied));
+    imu.advance_to(sensor_offset_s + (k + 1) * T, plant.imu_kinematics());
+    applied = s.outputs;
+    run.samples.push_back(s);
+    if (plant.fallen()) {
+      run.metrics.fell = true;
+      run.metrics.fell_at_s = plant.time_s();
+      if (options.stop_when_fallen) break;
+    }
+  }
+  const bool fell = run.metrics.fell;
+  const double fell_at = run.metrics.fell_at_s;
+  run.metrics = compute_metrics(run.samples, T, scenario, spec);
+  run.metrics.fell = fell;
+  run.metrics.fell_at_s = fell_at;
+  return run;
+}
+
+MilMetrics compute_metrics(const std::vector<MilSample>& samples, double T, const Scenario& sc, const RobotSpec& spec) {
+  MilMetrics m;
+  const auto& req = spec.requirements;
+  const bool stepper = is_stepper(spec);
+  const int microsteps = stepper ? spec.actuator.stepper_driver.microsteps : 1;
+  const double encoder_counts_per_rad = stepper ? 0.0 : spec.actuator.dc_motor.encoder_counts_per_wheel_rev() / (2 * pi);
+  long last_outside = -1;
+  double opposite = 0, speed_over = 0;
+  const double tilt_sign = sc.initial_tilt_rad > 0 ? 1 : -1;
+  const double speed_sign = sc.speed_step_m_s > 0 ? 1 : -1;
+  for (size_t k = 0; k < samples.size(); ++k) {
+    const MilSample& s = samples[k];
+    const double speed_error = s.ground_speed_m_s - sc.speed_step_m_s;
+    if (std::fabs(s.tilt_rad) > req.settling_band_rad || std::fabs(speed_error) > req.settling_band_speed_m_s)
+      last_outside = static_cast<long>(k);
+    m.peak_tilt_rad = std::max(m.peak_tilt_rad, std::fabs(s.tilt_rad));
+    if (sc.initial_tilt_rad != 0) opposite = std::max(opposite, -s.tilt_rad * tilt_sign);
+    if (sc.speed_step_m_s != 0) speed_over = std::max(speed_over, speed_error * speed_sign);
+    for (int w = 0; w < 2; ++w) {
+      const double rate = stepper ? std::fabs(s.step_rate_hz[w]) : std::fabs(s.wheel_rate_rad_s[w]) * encoder_counts_per_rad;
+      m.peak_step_rate_hz = std::max(m.peak_step_rate_hz, rate);
+      if (s.available_torque_N_m[w] > 0)
+        m.peak_torque_fraction =
+            std::max(m.peak_torque_fraction, std::fabs(s.motor_torque_N_m[w]) / s.available_torque_N_m[w]);
+      if (!stepper) continue;
+      // Past two full steps the rotor is pulled to the next equilibrium, four
+      // full steps (one rotor tooth) away: count the teeth it slipped.
+      const double error = std::fabs(s.commanded_microsteps[w] - s.actual_microsteps[w]);
+      m.max_step_error_microsteps = std::max(m.max_step_error_microsteps, error);
+      const int slipped = 4 * static_cast<int>(std::floor((error + 2.0 * microsteps) / (4.0 * microsteps)));
+      m.lost_full_steps = std::max(m.lost_full_steps, slipped);
+    }
+  }
+  m.settled = !samples.empty() && last_outside < static_cast<long>(samples.size()) - 1;
+  m.settling_time_s = (last_outside + 1) * T;
+  if (sc.initial_tilt_rad != 0) m.overshoot_fraction = opposite / std::fabs(sc.initial_tilt_rad);
+  else if (sc.speed_step_m_s != 0) m.overshoot_fraction = speed_over / std::fabs(sc.speed_step_m_s);
+  return m;
+}
+
+std::string mil_csv(const MilRun& run) {
+  std::string out =
+      "time_s,tilt_rad,tilt_rate_rad_s,ground_speed_m_s,speed_command_m_s,"
+      "wheel_left_rad,wheel_right_rad,wheel_rate_left_rad_s,wheel_rate_right_rad_s,"
+      "commanded_left_microsteps,commanded_right_microsteps,actual_left_microsteps,actual_right_microsteps,"
+      "step_rate_left_hz,step_rate_right_hz,duty_left,duty_right,"
+      "torque_left_N_m,torque_right_N_m,available_torque_left_N_m,available_torque_right_N_m,"
+      "accel_x_lsb,accel_z_lsb,gyro_y_lsb,wheel_counts_left,wheel_counts_right,"
+      "speed_command_mm_s,turn_command_dps,command_received,"
+      "out_step_rate_left_hz,out_step_rate_right_hz,out_duty_left,out_duty_right,out_motors_enabled,"
+      "estimated_tilt_rad,tilt_setpoint_rad\n";
+  auto g = [](double v) { return fmt::format("{:.9g}", v == 0 ? 0.0 : v); };  // no "-0"
+  for (const MilSample& s : run.samples) {
+    const ControllerInputs& i = s.inputs;
+    const ControllerOutputs& o = s.outputs;
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},", g(s.time_s), g(s.tilt_rad),
+                       g(s.tilt_rate_rad_s), g(s.ground_speed_m_s), g(s.speed_command_m_s), g(s.wheel_rad[0]),
+                       g(s.wheel_rad[1]), g(s.wheel_rate_rad_s[0]), g(s.wheel_rate_rad_s[1]),
+                       g(s.commanded_microsteps[0]), g(s.commanded_microsteps[1]), g(s.actual_microsteps[0]),
+                       g(s.actual_microsteps[1]), g(s.step_rate_hz[0]), g(s.step_rate_hz[1]), g(s.duty[0]),
+                       g(s.duty[1]), g(s.motor_torque_N_m[0]), g(s.motor_torque_N_m[1]),
+                       g(s.available_torque_N_m[0]), g(s.available_torque_N_m[1]));
+    out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", i.accel_x, i.accel_z, i.gyro_y,
+                       i.wheel_counts_left, i.wheel_counts_right, i.speed_command_mm_s, i.turn_command_dps,
+                       i.command_received ? 1 : 0, g(o.step_rate_left_hz), g(o.step_rate_right_hz), g(o.duty_left),
+                       g(o.duty_right), o.motors_enabled ? 1 : 0, g(o.tilt_rad), g(o.tilt_setpoint_rad));
+  }
+  return out;
+}
+
+}  // namespace upright::verify

@@ -1,0 +1,25 @@
+# PIL with the real firmware (labels pil and fault): `upright build` puts the
+# seed robot's firmware under this binary folder, then the tests run that ELF
+# on the PIL board. The build step reruns every time; the firmware's own
+# cmake build is incremental.
+set(_seed_build ${CMAKE_CURRENT_BINARY_DIR}/avr/seed-robot)
+set(_seed_elf ${_seed_build}/cmake/upright_firmware.elf)
+add_custom_target(upright_pil_seed_firmware
+  COMMAND $<TARGET_FILE:upright> build ${PROJECT_SOURCE_DIR}/models/seed-robot.yaml --build-dir ${_seed_build}
+  BYPRODUCTS ${_seed_elf} ${_seed_build}/config/upright_firmware_config.hpp
+  COMMENT "upright build: seed-robot firmware for the PIL tests"
+  VERBATIM)
+add_dependencies(upright_pil_seed_firmware upright)
+set_property(GLOBAL PROPERTY upright_pil_seed_elf ${_seed_elf})
+
+foreach(_suite firmware faults)
+  add_executable(upright_pil_${_suite}_tests test_pil_${_suite}.cpp)
+  add_dependencies(upright_pil_${_suite}_tests upright_pil_seed_firmware)
+  target_link_libraries(upright_pil_${_suite}_tests PRIVATE upright_board upright_spec GTest::gtest_main)
+  target_compile_definitions(upright_pil_${_suite}_tests PRIVATE
+    UPRIGHT_SEED_SPEC="${PROJECT_SOURCE_DIR}/models/seed-robot.yaml"
+    UPRIGHT_SEED_FIRMWARE="${_seed_elf}"
+    UPRIGHT_SEED_FIRMWARE_CONFIG="${_seed_build}/config/upright_firmware_config.hpp")
+endforeach()
+gtest_discover_tests(upright_pil_firmware_tests PROPERTIES LABELS "pil" TIMEOUT 120)
+gtest_discover_tests(upright_pil_faults_tests PROPERTIES LABELS "fault" TIMEOUT 120)

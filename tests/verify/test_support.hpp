@@ -1,0 +1,33 @@
+// The seed robot's spec and committed design, for the verification tests.
+#pragma once
+
+#include <string>
+
+#include "upright/design_file.hpp"
+#include "upright/spec_loader.hpp"
+
+namespace upright::verify::test {
+
+inline std::string repo(const std::string& rel) { return std::string(UPRIGHT_SOURCE_DIR) + "/" + rel; }
+
+struct Robot {
+  RobotSpec spec;
+  CascadeGains gains;
+  ControllerDesign design;
+};
+
+inline Robot seed_robot() {
+  Robot r;
+  r.spec = load_spec(repo("models/seed-robot.yaml"));
+  r.gains = read_design_file(repo("generated/seed-robot/design.yaml")).gains;
+  r.design = make_controller_design(r.spec, r.gains);
+  return r;
+}
+
+inline const Scenario& scenario(const RobotSpec& spec, const std::string& name) {
+  for (const Scenario& s : spec.requirements.scenarios)
+    if (s.name == name) return s;
+  throw std::runtime_error("no scenario " + name);
+}
+
+}  // namespace upright::verify::test
