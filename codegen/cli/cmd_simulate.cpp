@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "upright/mpu6050.hpp"
 #include "upright/closed_loop.hpp"
 #include "upright/spec_loader.hpp"
 
@@ -54,7 +55,7 @@ std::vector<Column> plant_columns() {
   columns.push_back({"position_x_m", [](const Plant& p) { return p.floor_position_m()[0]; }});
   columns.push_back({"yaw_rad", [](const Plant& p) { return p.yaw_rad(); }});
   // The IMU's true kinematics at its mounting point (sensor frame); the
-  // MPU6050 register columns go next to these.
+  // MPU6050 register columns follow them.
   const char* axis[3] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i)
     columns.push_back({fmt::format("imu_specific_force_{}_m_s2", axis[i]),
@@ -122,14 +123,24 @@ void run(const Options& o) {
   settings.push_at_s = o.push_at_s;
 
   const std::vector<Column> columns = plant_columns();
+  // The MPU6050 as the firmware would read it: the model fed the plant's
+  // kinematics, its registers at every control instant.
+  Mpu6050 mpu = Mpu6050::configured_from_spec(spec.imu, 1);
+  const char* registers[7] = {"accel_x", "accel_y", "accel_z", "temp", "gyro_x", "gyro_y", "gyro_z"};
   std::ostringstream csv;
   for (size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << columns[i].header;
+  for (const char* r : registers) csv << ",mpu6050_" << r << "_lsb";
   csv << '\n';
   auto record = [&](const Plant& p) {
     for (size_t i = 0; i < columns.size(); ++i) {
       const double v = columns[i].value(p);
       csv << (i ? "," : "") << fmt::format("{:.9g}", v == 0 ? 0.0 : v);  // no "-0"
     }
+    mpu.advance_to(p.time_s(), p.imu_kinematics());
+    const Mpu6050Sample sample = mpu.latest_sample();
+    for (int i = 0; i < 3; ++i) csv << ',' << sample.accel_counts[i];
+    csv << ',' << sample.temp_counts;
+    for (int i = 0; i < 3; ++i) csv << ',' << sample.gyro_counts[i];
     csv << '\n';
   };
   const auto start = std::chrono::steady_clock::now();

@@ -13,3 +13,8 @@ add_executable(test_plant_closed_loop test_closed_loop.cpp)
 target_compile_definitions(test_plant_closed_loop PRIVATE UPRIGHT_MODELS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../models")
 target_link_libraries(test_plant_closed_loop PRIVATE upright_plant upright_spec GTest::gtest_main)
 gtest_discover_tests(test_plant_closed_loop PROPERTIES LABELS "closed_loop")
+
+add_test(NAME plant.cli_simulate_lqr_csv
+  COMMAND ${CMAKE_COMMAND} -DUPRIGHT=$<TARGET_FILE:upright> -DSPEC=${PROJECT_SOURCE_DIR}/models/seed-robot.yaml
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_simulate.cmake)
+set_tests_properties(plant.cli_simulate_lqr_csv PROPERTIES LABELS closed_loop)
