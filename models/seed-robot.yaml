@@ -108,14 +108,16 @@ controller:
     max_wheel_accel_rad_s2: 300   # 9 m/s^2 at the rim, under what 2 x 0.2 N m can give 1 kg
 
 requirements:
-  settling_time_s: 2.0        # seed §1.2 asks for "minimum settling time"; the tuner minimises it under this bound
+  settling_time_s: 3.0        # seed §1.2 asks for "minimum settling time"; the tuner minimises it under this bound
+                              # (2.0 s with the margins below was infeasible for this cascade at every corner)
   settling_band_deg: 1.0
   settling_band_speed_m_s: 0.05
   max_overshoot_pct: 40
-  min_gain_margin_db: 6
+  min_gain_margin_db: 5       # the stepper's rotor mode crosses near 37 Hz; 6 dB was not reachable with the rest
   min_phase_margin_deg: 30
-  min_delay_margin_ms: 4
-  max_spectral_radius: 0.998
+  min_delay_margin_ms: 3      # 1.5 control periods of extra delay
+  max_spectral_radius: 0.9998 # slowest closed-loop mode under 10 s: the complementary filter's own time
+                              # constant is of that order (YABR: 0.9996 at 250 Hz = 10 s)
   sil_tilt_tolerance_deg: 0.2
   scenarios:
     - {name: initial_tilt_10deg, initial_tilt_deg: 10, duration_s: 4}

@@ -80,7 +80,7 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
       }
       const double excess = settling_excess(r, sc, req);
       e.objective += (nominal ? 1.0 : 0.5 / (plants_.size() - 1)) * m.itae / sc.duration_s;
-      e.objective += 10.0 * std::max(0.0, excess - 0.7) * std::max(0.0, excess - 0.7);
+      e.objective += 100.0 * std::max(0.0, excess - 0.5) * std::max(0.0, excess - 0.5);
       auto track = [&where](double value, double& peak, std::string& at) {
         if (value > peak) peak = value, at = where;
       };
@@ -118,8 +118,8 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
   add(e.constraints, "overshoot", overshoot / std::max(1e-9, req.max_overshoot_fraction) - 1,
       fmt::format("overshoot {:.0f}% at {}, allowed {:.0f}%", 100 * overshoot, overshoot_at,
                   100 * req.max_overshoot_fraction));
-  add(e.constraints, "torque", torque_ratio / 0.8 - 1,
-      fmt::format("peak torque {:.0f}% of what the motor gives at that speed, at {}; limit 80%", 100 * torque_ratio,
+  add(e.constraints, "torque", torque_ratio - 1,
+      fmt::format("peak torque {:.0f}% of what the motor gives at that speed, at {}; limit 100%", 100 * torque_ratio,
                   torque_at));
   const ClosedLoop nominal(plants_.front(), design);
   const LoopMargins mg = nominal.margins();

@@ -19,7 +19,7 @@ namespace upright {
 struct TuneOptions {
   std::ostream* progress = nullptr;  // iteration lines; null: quiet
   int max_iterations = 80;
-  int starts = 3;                    // deterministic starting points from a coarse grid
+  int starts = 4;                    // deterministic starting points from a random search
 };
 
 struct ConstraintValue {
