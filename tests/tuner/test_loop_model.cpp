@@ -6,26 +6,15 @@
 
 #include "upright/linearize.hpp"
 #include "upright/loop_model.hpp"
+#include "tuner_test_support.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace {
 
 using namespace upright;
 
-RobotSpec seed() { return load_spec(std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml"); }
-
-// A hand-found cascade that balances the seed robot's linear loop.
-CascadeGains balancing_gains() {
-  CascadeGains g;
-  g.filter_time_constant_s = 0.2;
-  g.rate_lowpass_hz = 5;
-  g.angle_kp = 60;
-  g.angle_ki = 800;
-  g.angle_kd = 0.01;
-  g.speed_kp = 0.03;
-  g.speed_ki = 0.01;
-  return g;
-}
+using test::balancing_gains;
+using test::seed;
 
 TEST(LoopPlant, KeepsThePlantsUnstablePoleAndStepperMode) {
   const RobotSpec spec = seed();

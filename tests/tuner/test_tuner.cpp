@@ -1,6 +1,7 @@
 // The tuner end to end, kept short: few starts and iterations.
 #include <gtest/gtest.h>
 
+#include "tuner_test_support.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/tuner.hpp"
 
@@ -8,7 +9,8 @@ namespace {
 
 using namespace upright;
 
-RobotSpec seed() { return load_spec(std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml"); }
+using test::balancing_gains;
+using test::seed;
 
 TuneOptions short_run() {
   TuneOptions o;
@@ -46,15 +48,7 @@ TEST(Tuner, EveryRequirementIsEvaluatedAtEveryCorner) {
   const RobotSpec spec = seed();
   const TuningProblem problem(spec);
   EXPECT_EQ(problem.plants().size(), 9u);
-  CascadeGains g;
-  g.filter_time_constant_s = 0.2;
-  g.rate_lowpass_hz = 5;
-  g.angle_kp = 60;
-  g.angle_ki = 800;
-  g.angle_kd = 0.01;
-  g.speed_kp = 0.03;
-  g.speed_ki = 0.01;
-  const DesignEvaluation e = problem.evaluate(g);
+  const DesignEvaluation e = problem.evaluate(balancing_gains());
   EXPECT_TRUE(e.finite);
   EXPECT_EQ(e.settling.size(), 9u * spec.requirements.scenarios.size());
   int spectral = 0;

@@ -4,25 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "upright/actuator_laws.hpp"
 #include "upright/controller_design.hpp"
 #include "upright/tuner.hpp"
 
 namespace upright {
 
 namespace {
-
-// Pull-out torque at a rotor speed, linear between the spec's points.
-double pull_out_torque(const StepperSpec& s, double speed_rad_s) {
-  const auto& c = s.pull_out_curve;
-  speed_rad_s = std::fabs(speed_rad_s);
-  if (speed_rad_s <= c.front().speed_rad_s) return c.front().torque_N_m;
-  for (size_t i = 1; i < c.size(); ++i)
-    if (speed_rad_s <= c[i].speed_rad_s) {
-      const double t = (speed_rad_s - c[i - 1].speed_rad_s) / (c[i].speed_rad_s - c[i - 1].speed_rad_s);
-      return c[i - 1].torque_N_m + t * (c[i].torque_N_m - c[i - 1].torque_N_m);
-    }
-  return c.back().torque_N_m;
-}
 
 // Worst distance outside the settling bands from the required settling time on.
 double settling_excess(const Response& r, const Scenario& sc, const RequirementsSpec& req) {
@@ -55,6 +43,7 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
   const auto& req = spec_.requirements;
   const bool stepper = spec_.actuator.type == ActuatorType::stepper;
   const ControllerDesign design = make_controller_design(spec_, gains);
+  const StepperLaw stepper_law = StepperLaw::from_spec(spec_.actuator);
   auto add = [&e](std::vector<ConstraintValue>& list, std::string name, double value, std::string detail) {
     if (!std::isfinite(value)) e.finite = false;
     list.push_back({std::move(name), value, std::move(detail)});
@@ -88,7 +77,7 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
       track(m.peak_wheel_accel_rad_s2, peak_accel, accel_at);
       track(m.peak_tilt_setpoint_rad, peak_setpoint, setpoint_at);
       track(m.overshoot_fraction, overshoot, overshoot_at);
-      const double available = stepper ? pull_out_torque(spec_.actuator.stepper, m.peak_wheel_rad_s) : plant.peak_torque_N_m;
+      const double available = stepper ? stepper_law.pull_out_torque_N_m(m.peak_wheel_rad_s) : plant.peak_torque_N_m;
       track(m.peak_torque_N_m / available, torque_ratio, torque_at);
       if (nominal) {
         e.objective += 1e-3 * effort(r);
