@@ -1,7 +1,7 @@
 // The MIL runner: one period of computation delay, gyro calibration, exact
 // replay of the recorded inputs, a failing design reported as failing, and
-// the metrics against a hand-computed trajectory. (Whether the current gains
-// meet the spec is `upright verify`'s business: the lead is re-tuning.)
+// the metrics against a hand-computed trajectory. Whether the committed gains
+// meet the spec is for `upright verify` to report, not for these tests.
 #include <gtest/gtest.h>
 
 #include <cmath>
