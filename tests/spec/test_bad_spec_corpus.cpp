@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <regex>
 
-#include "spec_test_support.hpp"
+#include "upright/file_io.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace {
@@ -36,7 +36,7 @@ class BadSpec : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BadSpec, FailsAtTheExpectedPlace) {
   const std::string path = GetParam();
-  const Expectation want = expectation_of(upright::test::read_file(path));
+  const Expectation want = expectation_of(upright::read_file(path));
   ASSERT_GT(want.line, 0) << path << " has no '# expect: LINE:COLUMN: fragment' header";
   try {
     upright::load_spec(path);

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "spec_test_support.hpp"
+#include "upright/file_io.hpp"
 #include "upright/sha256.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/spec_summary.hpp"
@@ -73,7 +73,7 @@ TEST(DcSpec, DerivedFiguresMatchHandCalculation) {
 
 TEST(SeedSpec, HashIsOfTheFileBytes) {
   const auto s = seed();
-  const std::string bytes = upright::test::read_file(std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml");
+  const std::string bytes = upright::read_file(std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml");
   EXPECT_EQ(s.source_sha256, upright::sha256_hex(bytes));
   EXPECT_EQ(upright::sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }

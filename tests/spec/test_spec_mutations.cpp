@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "spec_test_support.hpp"
+#include "upright/file_io.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace {
@@ -20,7 +20,7 @@ struct Mutated {
 
 Mutated mutate(const std::string& base_path, const std::string& from, std::string to) {
   Mutated m;
-  m.text = upright::test::read_file(base_path);
+  m.text = upright::read_file(base_path);
   size_t at = m.text.find(from);
   EXPECT_NE(at, std::string::npos) << "'" << from << "' not in " << base_path;
   if (at == std::string::npos) return m;

@@ -136,13 +136,7 @@ DesignFile read_design_file(const std::string& path) {
     throw SpecError({SpecDiagnostic{path, 0, 0, "", "cannot open the design file (run `upright tune` first)"}});
   }
   yaml::Diagnostics diags(path);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    diags.add(e.mark, "", "invalid YAML: " + e.msg);
-    throw SpecError(diags.sorted());
-  }
+  const YAML::Node root = yaml::load(text, diags);
   DesignFile d;
   {
     yaml::Mapping top(diags, root, "", YAML::Mark());

@@ -307,13 +307,7 @@ SpecError::SpecError(std::vector<SpecDiagnostic> diagnostics)
 
 RobotSpec parse_spec(const std::string& text, const std::string& file_name) {
   yaml::Diagnostics diags(file_name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    diags.add(e.mark, "", "invalid YAML: " + e.msg);
-    throw SpecError(diags.sorted());
-  }
+  const YAML::Node root = yaml::load(text, diags);
   if (root.IsNull()) {
     diags.add(YAML::Mark(), "", "the spec is empty");
     throw SpecError(diags.sorted());

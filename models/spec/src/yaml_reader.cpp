@@ -75,6 +75,15 @@ std::vector<SpecDiagnostic> Diagnostics::sorted() const {
   return out;
 }
 
+YAML::Node load(const std::string& text, Diagnostics& diags) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    diags.add(e.mark, "", "invalid YAML: " + e.msg);
+    throw SpecError(diags.sorted());
+  }
+}
+
 Mapping::Mapping(Diagnostics& diags, const YAML::Node& node, std::string path,
                  const YAML::Mark& where)
     : diags_(&diags), path_(std::move(path)), where_(where) {

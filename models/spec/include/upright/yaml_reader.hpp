@@ -48,6 +48,9 @@ class Diagnostics {
   std::vector<bool> withdrawn_;
 };
 
+// Parses `text`; a YAML syntax error becomes a SpecError at its position.
+YAML::Node load(const std::string& text, Diagnostics& diags);
+
 class Mapping {
  public:
   // `node` must be a mapping; otherwise one diagnostic is recorded and every
