@@ -2,3 +2,4 @@
 add_subdirectory(plant)
 add_subdirectory(codegen)
 add_subdirectory(pil)
+add_subdirectory(tune)

@@ -64,6 +64,13 @@ target_link_options(upright_firmware PRIVATE
   -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/upright_firmware.map -Wl,-q)
 set_target_properties(upright_firmware PROPERTIES LINK_DEPENDS ${UPRIGHT_CONFIG_DIR}/upright_firmware_config.hpp)
 
+# The generated controller alone, fed through a RAM mailbox: PIL's
+# bit-exact check against the host build (pil_harness/controller_harness.cpp).
+add_executable(upright_controller_harness pil_harness/controller_harness.cpp)
+target_include_directories(upright_controller_harness PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${UPRIGHT_CONFIG_DIR})
+target_compile_options(upright_controller_harness PRIVATE ${UPRIGHT_FIRMWARE_WARNINGS})
+target_link_libraries(upright_controller_harness PRIVATE upright_generated_controller)
+
 add_custom_command(TARGET upright_firmware POST_BUILD
   COMMAND ${CMAKE_OBJCOPY} -O ihex -R .eeprom $<TARGET_FILE:upright_firmware>
           ${CMAKE_CURRENT_BINARY_DIR}/upright_firmware.hex

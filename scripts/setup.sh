@@ -12,6 +12,8 @@ packages=(
   # AVR toolchain, simulator and flashing
   gcc-avr avr-libc binutils-avr simavr libsimavr-dev libelf-dev
   avrdude arduino-core-avr
+  # the report test: headless Chromium renders report.html, libpng decodes the screenshot
+  chromium fonts-liberation libpng-dev
 )
 
 missing=()

@@ -4,6 +4,7 @@
 // on the PIL board, with the PIL speed. Prints the goals beside them.
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <cstdio>
 
 #include "upright/pil_board.hpp"
@@ -29,7 +30,9 @@ void print(const char* what, const FunctionProfile& p) {
 
 }  // namespace
 
-int main() {
+// Arguments: more firmware functions to time in the loop run (demangled
+// names without arguments, e.g. upright::fw::control_timer_sleep_until).
+int main(int argc, char** argv) {
   const RobotSpec spec = load_spec(UPRIGHT_SEED_SPEC);
   std::string ns = spec.name;
   for (char& c : ns) c = c == '-' ? '_' : c;
@@ -51,7 +54,9 @@ int main() {
   o.seconds = 3.0;
   o.plant.mount = Mount::stand;
   o.profile_functions = {ns + "::step", "upright::fw::robot_step", "__vector_11", "__vector_12"};
+  for (int i = 1; i < argc; ++i) o.profile_functions.push_back(argv[i]);
   const PilRun run = run_pil(spec, UPRIGHT_SEED_FIRMWARE, o);
+  for (std::size_t i = 4; i < run.profiles.size(); ++i) print(run.profiles[i].name.c_str(), run.profiles[i]);
   print("generated controller in the loop", run.profiles[0]);
   print("whole control step (robot_step)", run.profiles[1]);
   print("left step-pulse interrupt", run.profiles[2]);
@@ -59,16 +64,34 @@ int main() {
   const DebugPinStats& d = run.counters.debug_pin;
   std::printf("  debug pin (D7) high: mean %.0f max %llu cycles over %llu steps\n", d.mean_high_cycles,
               (unsigned long long)d.max_high_cycles, (unsigned long long)d.pulses);
-  const double isr_share = (run.profiles[2].mean_cycles * run.profiles[2].calls +
-                            run.profiles[3].mean_cycles * run.profiles[3].calls) /
-                           static_cast<double>(run.counters.cycles);
-  std::printf("  CPU load at %.0f Hz: loop %.1f %% mean, %.1f %% worst; step interrupts %.2f %% at this run's rates\n",
-              spec.mcu.control_rate_hz, 100 * run.profiles[1].mean_cycles / period,
-              100.0 * run.profiles[1].max_cycles / period, 100 * isr_share);
-  std::printf("  at 1 kHz the same loop would be %.1f %% (goal < 50 %%: %s); step interrupts at the spec's "
-              "%.0f steps/s on both wheels: %.1f %%\n",
-              100 * run.profiles[1].mean_cycles / (spec.mcu.clock_hz / 1000),
-              run.profiles[1].max_cycles < spec.mcu.clock_hz / 1000 / 2 ? "met" : "MISSED",
+  std::printf("  (robot_step runs from the tick to its end, its sleep while the sensor's burst crosses the bus "
+              "included)\n");
+
+  // The CPU's busy time from the core's own sleep: the step and every
+  // interrupt (TWI bytes, UART, timers, step pulses), after boot and
+  // calibration. simavr's TWI takes 9 us per byte whatever the bit rate (at
+  // 400 kHz a byte takes 22.5 us): the burst's length is not realistic, but
+  // the CPU cycles spent on it are, as the bytes are moved by interrupt.
+  PilBoard board(spec, UPRIGHT_SEED_FIRMWARE, [] {
+    PilOptions b;
+    b.plant.mount = Mount::stand;
+    return b;
+  }());
+  board.run_until(1.5);
+  const std::uint64_t c0 = board.cycle(), s0 = board.sleep_cycles(), p0 = board.record().counters.debug_pin.pulses;
+  board.run_until(3.0);
+  const double steps = static_cast<double>(board.record().counters.debug_pin.pulses - p0);
+  const double busy = static_cast<double>((board.cycle() - c0) - (board.sleep_cycles() - s0)) / steps;
+  const double isr_per_step = (run.profiles[2].mean_cycles * run.profiles[2].calls +
+                               run.profiles[3].mean_cycles * run.profiles[3].calls) /
+                              static_cast<double>(run.profiles[1].calls);
+  std::printf("  CPU busy per control step (1.5..3 s, everything but sleep): %.0f cycles; load at %.0f Hz %.1f %%\n",
+              busy, spec.mcu.control_rate_hz, 100 * busy / period);
+  std::printf("  whole loop at 1 kHz: %.1f %% CPU (goal < 50 %%, i.e. < %.0f cycles per step: %s); step-pulse "
+              "interrupts in this run %.0f cycles per step\n",
+              100 * busy / (spec.mcu.clock_hz / 1000), spec.mcu.clock_hz / 1000 / 2,
+              busy < spec.mcu.clock_hz / 1000 / 2 ? "met" : "MISSED", isr_per_step);
+  std::printf("  step interrupts at the spec's %.0f steps/s on both wheels: %.1f %%\n",
               spec.actuator.stepper_driver.max_step_rate_hz,
               100 * 2 * spec.actuator.stepper_driver.max_step_rate_hz * run.profiles[2].max_cycles / spec.mcu.clock_hz);
 

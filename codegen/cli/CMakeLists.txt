@@ -22,3 +22,7 @@ target_compile_definitions(upright PRIVATE UPRIGHT_FIRMWARE_DIR="${PROJECT_SOURC
 target_link_libraries(upright PRIVATE upright_plant)
 target_link_libraries(upright PRIVATE upright_verify upright_sil_generated)
 target_link_libraries(upright PRIVATE upright_board)
+# upright all: the pipeline, its fault matrix and report.
+target_sources(upright PRIVATE cmd_all.cpp)
+target_link_libraries(upright PRIVATE upright_faults upright_report_collect)
+target_compile_definitions(upright PRIVATE UPRIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

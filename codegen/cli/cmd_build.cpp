@@ -16,6 +16,7 @@
 
 #include "build_support.hpp"
 #include "commands.hpp"
+#include "pipeline.hpp"
 #include "upright/avr_budget.hpp"
 #include "upright/firmware_config.hpp"
 #include "upright/spec_loader.hpp"
@@ -133,19 +134,8 @@ FirmwareBuild build_firmware(const std::string& spec_path, const std::string& ge
   return b;
 }
 
-std::string default_hex_path(const std::string& spec_path, const std::string& build_dir_option) {
-  const RobotSpec spec = load_spec(spec_path);
-  const fs::path root = fs::absolute(spec_path).parent_path().parent_path();
-  const fs::path build = build_dir_option.empty() ? root / "build" / "avr" / spec.name : fs::absolute(build_dir_option);
-  return (build / "cmake" / "upright_firmware.hex").string();
-}
-
-namespace {
-
-void run_build(const BuildOptions& o) {
-  const FirmwareBuild b = build_firmware(o.spec_path, o.generated_dir, o.build_dir, o.templates_dir);
+void check_firmware_budgets(const FirmwareBuild& b) {
   const avr::StackReport& s = b.stack;
-  std::cout << fmt::format("upright build {}: {}\n  hex {}\n  map {}\n", b.robot, b.elf, b.hex, b.map);
   std::string path;
   for (size_t i = 0; i < s.main_path.size() && i < 4; ++i) path += (i ? " > " : "") + s.main_path[i];
   const bool ok = report({
@@ -160,6 +150,21 @@ void run_build(const BuildOptions& o) {
   });
   if (!s.bounded) throw Exit{1, "upright build: the stack depth has no static bound: " + s.problem};
   if (!ok) throw Exit{1, "upright build: " + b.robot + ": a memory budget is exceeded"};
+}
+
+std::string default_hex_path(const std::string& spec_path, const std::string& build_dir_option) {
+  const RobotSpec spec = load_spec(spec_path);
+  const fs::path root = fs::absolute(spec_path).parent_path().parent_path();
+  const fs::path build = build_dir_option.empty() ? root / "build" / "avr" / spec.name : fs::absolute(build_dir_option);
+  return (build / "cmake" / "upright_firmware.hex").string();
+}
+
+namespace {
+
+void run_build(const BuildOptions& o) {
+  const FirmwareBuild b = build_firmware(o.spec_path, o.generated_dir, o.build_dir, o.templates_dir);
+  std::cout << fmt::format("upright build {}: {}\n  hex {}\n  map {}\n", b.robot, b.elf, b.hex, b.map);
+  check_firmware_budgets(b);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "pipeline.hpp"
 #include "upright/design_file.hpp"
 #include "upright/generate.hpp"
 #include "upright/sha256.hpp"
@@ -28,6 +29,27 @@ std::string file_bytes(const std::string& path) {
   return s.str();
 }
 
+}  // namespace
+
+fixedpoint::Generation generate_from_design(const RobotSpec& spec, const std::string& design_path,
+                                            const std::string& templates_dir) {
+  const DesignFile design = read_design_file(design_path);
+  fixedpoint::GenerationInfo info;
+  info.tool_version = UPRIGHT_VERSION;
+  info.templates_dir = templates_dir;
+  info.design_file = fs::path(design_path).filename().string();
+  info.design_sha256 = sha256_hex(file_bytes(design_path));
+  try {
+    return fixedpoint::generate(spec, design.gains, info);
+  } catch (const fixedpoint::FixedPointError& e) {
+    throw Exit{1, std::string("upright generate: ") + spec.name + ": " + e.what()};
+  } catch (const std::runtime_error& e) {
+    throw Exit{2, std::string("upright generate: ") + e.what()};
+  }
+}
+
+namespace {
+
 void run_generate(const GenerateOptions& o) {
   const RobotSpec spec = load_spec(o.spec_path);
   // generated/<robot>/ beside the spec's models/ folder unless told otherwise.
@@ -36,20 +58,7 @@ void run_generate(const GenerateOptions& o) {
   const std::string design_path = o.design_path.empty() ? (fs::path(out_dir) / "design.yaml").string() : o.design_path;
   if (!fs::exists(design_path))
     throw Exit{2, design_path + ": no design file; run `upright tune " + o.spec_path + "` first or pass --design"};
-  const DesignFile design = read_design_file(design_path);
-  fixedpoint::GenerationInfo info;
-  info.tool_version = UPRIGHT_VERSION;
-  info.templates_dir = o.templates_dir;
-  info.design_file = fs::path(design_path).filename().string();
-  info.design_sha256 = sha256_hex(file_bytes(design_path));
-  fixedpoint::Generation g;
-  try {
-    g = fixedpoint::generate(spec, design.gains, info);
-  } catch (const fixedpoint::FixedPointError& e) {
-    throw Exit{1, std::string("upright generate: ") + spec.name + ": " + e.what()};
-  } catch (const std::runtime_error& e) {
-    throw Exit{2, std::string("upright generate: ") + e.what()};
-  }
+  const fixedpoint::Generation g = generate_from_design(spec, design_path, o.templates_dir);
   if (o.check) {
     const std::vector<std::string> stale = fixedpoint::stale_files(out_dir, g.files);
     if (stale.empty()) {

@@ -1,7 +1,10 @@
 // upright pil SPEC [--seconds T] [--initial-tilt-deg X] [--push-N-s J] [--push-at-s S]
 //                  [--drive SCRIPT] [--fault NAME] [--fault-at-s S] [--stand]
-//                  [--csv FILE] [--vcd FILE] [--build-dir DIR]
+//                  [--unheld] [--release-at-s S] [--csv FILE] [--vcd FILE] [--build-dir DIR]
 //
+// The robot starts as a user starts it: held still by hand at the initial
+// tilt while the firmware boots and calibrates, let go once the firmware has
+// enabled the motors (or at --release-at-s); --unheld lets go at t = 0.
 // Builds the robot's firmware as `upright build` does (incremental), runs
 // the ELF on the PIL board (simavr ATmega328P + MPU6050 + drivers + HC-05 +
 // Simbody plant in lock-step) and reports arming, the fault code, the tilt
@@ -15,6 +18,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -22,7 +26,11 @@
 
 #include "build_support.hpp"
 #include "commands.hpp"
+#include "pil_level.hpp"
+#include "upright/controller_harness.hpp"
 #include "upright/pil_board.hpp"
+#include "upright/sil.hpp"
+#include "upright/sil_closed_loop.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace upright::cli {
@@ -34,7 +42,8 @@ constexpr double kPi = 3.14159265358979323846;
 struct PilCliOptions {
   std::string spec_path, drive_path, fault, csv_path, vcd_path, build_dir, generated_dir;
   double seconds = 5, initial_tilt_deg = 0, push_N_s = 0, push_at_s = 2.5, fault_at_s = 2.0;
-  bool stand = false;
+  double release_at_s = 1e9;
+  bool stand = false, unheld = false;
 };
 
 std::vector<RcFrame> read_drive_script(const std::string& path) {
@@ -120,6 +129,15 @@ double first_enabled_s(const PilRun& run) {
   return -1;
 }
 
+// The last instant from `from_s` on at which |tilt| was outside the band
+// (`from_s` itself when it never was): the settling time is this minus from_s.
+double last_outside_band_s(const PilRun& run, double from_s, double band_rad) {
+  double last = from_s;
+  for (const PilSample& s : run.trajectory)
+    if (s.avr_time_s >= from_s && std::fabs(s.tilt_rad) > band_rad) last = s.avr_time_s;
+  return last;
+}
+
 void run_pil_command(const PilCliOptions& c) {
   const RobotSpec spec = load_spec(c.spec_path);
   if (!(c.seconds > 0) || c.seconds > 600) throw Exit{2, "upright pil: --seconds must be in (0, 600]"};
@@ -133,6 +151,8 @@ void run_pil_command(const PilCliOptions& c) {
   o.push_N_s = c.push_N_s;
   o.push_at_s = c.push_at_s;
   o.stop_when_fallen = false;  // see the cut-off act
+  o.hand.hold = !c.unheld && !c.stand;
+  o.hand.release_at_s = c.release_at_s;
   o.plant.mount = c.stand ? Mount::stand : Mount::floor;
   o.vcd_path = c.vcd_path;
   if (!c.drive_path.empty()) o.drive = read_drive_script(c.drive_path);
@@ -160,8 +180,10 @@ void run_pil_command(const PilCliOptions& c) {
   const std::vector<StatusReply> status = statuses(run);
   const StatusReply last = status.empty() ? StatusReply{} : status.back();
   const double armed_at = first_enabled_s(run);
+  // Settling counts from the instant the robot is on its own.
+  const double free_from = run.released_at_s > 0 ? run.released_at_s : armed_at;
   double final_abs_tilt_deg = 0;
-  const double settled_from = armed_at + spec.requirements.settling_time_s;
+  const double settled_from = free_from + spec.requirements.settling_time_s;
   bool settled = armed_at > 0 && settled_from < run.simulated_s;
   for (const PilSample& s : run.trajectory)
     if (s.avr_time_s >= settled_from) {
@@ -170,9 +192,12 @@ void run_pil_command(const PilCliOptions& c) {
     }
   std::cout << fmt::format("upright pil {}: {:.2f} s simulated in {:.2f} s ({:.2f}x real time), stop: {}\n", spec.name,
                            run.simulated_s, run.wall_s, run.speed_ratio, run.stop_reason);
-  std::cout << fmt::format("  armed at {}  last STATUS: armed {} fault {}  fell {}\n",
-                           armed_at > 0 ? fmt::format("{:.3f} s", armed_at) : "never", last.armed ? "yes" : "no",
-                           last.fault, run.fallen ? fmt::format("yes at {:.2f} s", run.fallen_at_s) : "no");
+  std::cout << fmt::format("  armed at {}  released {}  last STATUS: armed {} fault {}  fell {}\n",
+                           armed_at > 0 ? fmt::format("{:.3f} s", armed_at) : "never",
+                           run.released_at_s > 0 ? fmt::format("at {:.3f} s", run.released_at_s)
+                                                 : run.released_at_s < 0 ? "never" : "unheld",
+                           last.armed ? "yes" : "no", last.fault,
+                           run.fallen ? fmt::format("yes at {:.2f} s", run.fallen_at_s) : "no");
   const double period = spec.mcu.clock_hz / spec.mcu.control_rate_hz;
   for (const FunctionProfile& p : run.profiles)
     std::cout << fmt::format("  cycles {:<24} calls {:>6} min {:>6} mean {:>8.1f} max {:>6}\n", p.name, p.calls,
@@ -181,8 +206,17 @@ void run_pil_command(const PilCliOptions& c) {
     std::cout << fmt::format("  CPU load of the loop at {:.0f} Hz: {:.1f} % mean, {:.1f} % worst\n",
                              spec.mcu.control_rate_hz, 100 * run.profiles[1].mean_cycles / period,
                              100.0 * run.profiles[1].max_cycles / period);
+  if (armed_at > 0 && !run.fallen) {
+    const double band = spec.requirements.settling_band_rad;
+    const double last_out = last_outside_band_s(run, free_from, band);
+    std::cout << fmt::format("  settling (|tilt| within {:.2f} deg from then on): {}  (required within {:.1f} s)\n",
+                             band * 180 / kPi,
+                             last_out < run.simulated_s - 1e-3 ? fmt::format("{:.3f} s after release", last_out - free_from)
+                                                               : std::string("not settled by the end"),
+                             spec.requirements.settling_time_s);
+  }
   if (armed_at > 0 && settled_from < run.simulated_s)
-    std::cout << fmt::format("  |tilt| after {:.1f} s of arming: at most {:.2f} deg (band {:.2f})\n",
+    std::cout << fmt::format("  |tilt| after {:.1f} s on its own: at most {:.2f} deg (band {:.2f})\n",
                              spec.requirements.settling_time_s, final_abs_tilt_deg,
                              spec.requirements.settling_band_rad * 180 / kPi);
   if (run.stop_reason != "time") throw Exit{1, "upright pil: the AVR stopped: " + run.stop_reason};
@@ -194,7 +228,80 @@ void run_pil_command(const PilCliOptions& c) {
   }
 }
 
+HarnessInputs harness_inputs(const ControllerInputs& in) {
+  HarnessInputs h;
+  h.accel_x = in.accel_x;
+  h.accel_z = in.accel_z;
+  h.gyro_y = in.gyro_y;
+  h.wheel_counts_left = in.wheel_counts_left;
+  h.wheel_counts_right = in.wheel_counts_right;
+  h.speed_command_mm_s = in.speed_command_mm_s;
+  h.turn_command_dps = in.turn_command_dps;
+  h.command_received = in.command_received;
+  return h;
+}
+
+HarnessRun harness_run(const fixedpoint::SilRun& run) {
+  HarnessRun h;
+  h.kind = run.kind;
+  h.gyro_bias_q8 = run.gyro_bias_q8;
+  for (const ControllerInputs& in : run.steps) h.steps.push_back(harness_inputs(in));
+  return h;
+}
+
 }  // namespace
+
+bool verify_pil_level(const std::string& spec_path, const RobotSpec& spec, const ControllerDesign& design,
+                      const std::vector<verify::VerifiedRun>& mil, std::size_t samples) {
+  std::vector<verify::VerifiedRun> nominal;
+  for (const verify::VerifiedRun& v : mil)
+    if (v.run.corner == "nominal") nominal.push_back(v);
+  std::vector<HarnessRun> runs;
+  std::size_t recorded = 0;
+  for (const fixedpoint::SilRun& r : verify::recorded_sil_runs(nominal)) {
+    if (recorded >= samples) break;
+    HarnessRun h = harness_run(r);
+    if (h.steps.size() > samples - recorded) h.steps.resize(samples - recorded);
+    recorded += h.steps.size();
+    runs.push_back(std::move(h));
+  }
+  if (recorded < samples)
+    for (const fixedpoint::SilRun& r : fixedpoint::make_sil_runs(design, samples - recorded, 42)) runs.push_back(harness_run(r));
+
+  std::cerr << fmt::format("pil: building the firmware and the controller harness for {}\n", spec.name);
+  const FirmwareBuild build = build_firmware(spec_path, "", "", UPRIGHT_TEMPLATES_DIR);
+  const std::string elf = (std::filesystem::path(build.elf).parent_path() / "upright_controller_harness.elf").string();
+  std::shared_ptr<fixedpoint::GeneratedController> generated = fixedpoint::make_generated_controller(spec.name);
+  if (!generated) throw Exit{2, "upright verify: " + spec.name + ": its generated controller is not built into this binary"};
+  const bool stepper = spec.actuator.type == ActuatorType::stepper;
+  HostController host;
+  host.reset = [generated](std::int32_t bias) { generated->reset(bias); };
+  host.step = [generated, stepper](const HarnessInputs& in) {
+    ControllerInputs c;
+    c.accel_x = in.accel_x;
+    c.accel_z = in.accel_z;
+    c.gyro_y = in.gyro_y;
+    c.wheel_counts_left = in.wheel_counts_left;
+    c.wheel_counts_right = in.wheel_counts_right;
+    c.speed_command_mm_s = in.speed_command_mm_s;
+    c.turn_command_dps = in.turn_command_dps;
+    c.command_received = in.command_received;
+    const fixedpoint::RawOutputs r = generated->step(c);
+    HarnessOutputs o;
+    o.left = stepper ? r.step_rate_left : r.duty_left;
+    o.right = stepper ? r.step_rate_right : r.duty_right;
+    o.tilt = r.tilt;
+    o.tilt_setpoint = r.tilt_setpoint;
+    o.motors_enabled = r.motors_enabled;
+    return o;
+  };
+  std::cerr << fmt::format("pil: {} samples ({} recorded in the nominal MIL runs, {} random and extreme) on {}\n",
+                           samples, recorded, samples - recorded, elf);
+  ControllerHarness avr(elf, spec.mcu.clock_hz);
+  const HarnessComparison c = compare_on_avr(avr, host, runs);
+  std::cout << c.text();
+  return c.bit_exact();
+}
 
 void add_pil_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("pil", "Run the firmware ELF on the simulated ATmega328P wired to the simulated robot");
@@ -202,7 +309,9 @@ void add_pil_command(CLI::App& app) {
   cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
   cmd->add_option("--seconds", o->seconds, "simulated time (default 5 s)");
   cmd->add_option("--initial-tilt-deg", o->initial_tilt_deg,
-                  "initial tilt of the plant, degrees (the firmware arms only within the re-arm angle)");
+                  "initial tilt of the plant, degrees (held there by hand until the firmware arms)");
+  cmd->add_flag("--unheld", o->unheld, "no hand: the robot is let go at t = 0 (the firmware then cannot arm from a tilt)");
+  cmd->add_option("--release-at-s", o->release_at_s, "the hand lets go at this time at the latest");
   cmd->add_option("--push-N-s", o->push_N_s, "horizontal push on the body's CoM, N s (forward positive)");
   cmd->add_option("--push-at-s", o->push_at_s, "when the push comes (default 2.5 s)");
   cmd->add_option("--drive", o->drive_path, "drive script: lines FROM_S TO_S PITCH_US ROLL_US");

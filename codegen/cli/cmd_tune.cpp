@@ -5,15 +5,14 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "pipeline.hpp"
 #include "upright/design_file.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/tuner.hpp"
 
 namespace upright::cli {
 
-namespace {
-
-void print_result(const RobotSpec& spec, const TuneResult& r) {
+void print_tune_result(const RobotSpec& spec, const TuneResult& r) {
   const CascadeGains& g = r.gains;
   fmt::print("gains\n");
   fmt::print("  complementary filter time constant  {:.4f} s\n", g.filter_time_constant_s);
@@ -37,7 +36,19 @@ void print_result(const RobotSpec& spec, const TuneResult& r) {
   fmt::print("  {} Ipopt iterations in {:.2f} s\n", m.iterations, m.tuning_time_s);
 }
 
-}  // namespace
+std::string write_tuned_design(const std::string& spec_path, const RobotSpec& spec, const TuneResult& result,
+                               const std::string& generated_root) {
+  DesignFile design;
+  design.tool_version = UPRIGHT_VERSION;
+  design.robot = spec.name;
+  design.spec_path = spec_path;
+  design.spec_sha256 = spec.source_sha256;
+  design.gains = result.gains;
+  design.metrics = result.metrics;
+  const std::string path = (std::filesystem::path(generated_root) / spec.name / "design.yaml").string();
+  write_design_file(path, design);
+  return path;
+}
 
 void add_tune_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("tune", "Tune the cascade's gains with Ipopt against the spec's requirements");
@@ -45,30 +56,25 @@ void add_tune_command(CLI::App& app) {
     std::string spec;
     std::string generated = "generated";
     bool quiet = false;
+    TuneOptions options;
   };
   auto args = std::make_shared<Args>();
   cmd->add_option("SPEC", args->spec, "robot spec (models/<robot>.yaml)")->required();
   cmd->add_option("--generated", args->generated, "folder holding generated/<robot>/");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
+  cmd->add_option("--starts", args->options.starts, "starting points for Ipopt (default 4)")->check(CLI::Range(1, 20));
+  cmd->add_option("--max-iterations", args->options.max_iterations, "Ipopt iterations per start (default 40)")
+      ->check(CLI::Range(1, 1000));
   cmd->callback([args] {
     const RobotSpec spec = load_spec(args->spec);
-    TuneOptions options;
+    TuneOptions options = args->options;
     options.progress = args->quiet ? nullptr : &std::cerr;
     const TuneResult result = tune(spec, options);
-    print_result(spec, result);
+    print_tune_result(spec, result);
     if (!result.feasible)
       throw Exit{1, fmt::format("upright tune: the requirements of {} cannot all be met; binding constraint: {}",
                                 args->spec, result.binding)};
-    DesignFile design;
-    design.tool_version = UPRIGHT_VERSION;
-    design.robot = spec.name;
-    design.spec_path = args->spec;
-    design.spec_sha256 = spec.source_sha256;
-    design.gains = result.gains;
-    design.metrics = result.metrics;
-    const std::string path = (std::filesystem::path(args->generated) / spec.name / "design.yaml").string();
-    write_design_file(path, design);
-    fmt::print("wrote {}\n", path);
+    fmt::print("wrote {}\n", write_tuned_design(args->spec, spec, result, args->generated));
   });
 }
 

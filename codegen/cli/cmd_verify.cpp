@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "pil_level.hpp"
 #include "upright/design_file.hpp"
 #include "upright/generate.hpp"
 #include "upright/sha256.hpp"
@@ -124,7 +125,7 @@ void run_verify(const VerifyOptions& o) {
     if (ec || !fs::is_directory(o.csv_dir)) throw Exit{2, "upright verify: error: cannot create " + o.csv_dir};
   }
   const bool sil = o.level == "sil" || o.level == "all";
-  if (sil) {
+  if (sil || o.level == "pil") {
     if (!fixedpoint::make_generated_controller(spec.name))
       throw Exit{2, "upright verify: " + spec.name + ": its generated controller is not built into this binary"};
     check_generated_is_fresh(spec, design_file.gains, design_path, generated_dir);
@@ -136,7 +137,8 @@ void run_verify(const VerifyOptions& o) {
   std::vector<std::string> failures;
   const auto reference = [&design] { return std::make_unique<verify::ReferenceLoopController>(design); };
   const std::vector<VerifiedRun> mil = verify::run_scenarios(spec, reference, {}, progress("mil"));
-  if (o.level != "sil") {
+  if (o.level == "pil" && !verify_pil_level(o.spec_path, spec, design, mil)) failures.push_back("PIL bit-exactness");
+  if (o.level != "sil" && o.level != "pil") {
     std::cout << verify::requirements_table(mil, spec, "MIL");
     write_csvs(o.csv_dir, "mil", mil);
     if (!verify::all_passed(mil)) failures.push_back("MIL requirements");
@@ -165,7 +167,7 @@ void add_verify_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("verify", "Verify the design against the spec's requirements (MIL, SIL)");
   auto o = std::make_shared<VerifyOptions>();
   cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
-  cmd->add_option("--level", o->level, "mil, sil or all (default all)")->check(CLI::IsMember({"mil", "sil", "all"}));
+  cmd->add_option("--level", o->level, "mil, sil, pil or all (default all; pil: the generated code on simavr, bit for bit)")->check(CLI::IsMember({"mil", "sil", "pil", "all"}));
   cmd->add_option("--design", o->design_path, "design file (default generated/<robot>/design.yaml)");
   cmd->add_option("--csv-dir", o->csv_dir, "write one CSV per run (one row per control instant) into this folder");
   cmd->callback([o] { run_verify(*o); });

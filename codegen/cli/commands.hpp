@@ -22,5 +22,6 @@ void add_linearize_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_pil_command(CLI::App& app);
 void add_verify_command(CLI::App& app);
+void add_all_command(CLI::App& app);
 
 }  // namespace upright::cli

@@ -1,6 +1,7 @@
 # Fixed-point analysis of the controller design, template rendering and the
 # SIL comparison of generated code against the reference controller.
 add_library(upright_fixedpoint
+  src/fixed_atan.cpp
   src/fixed_point_plan.cpp
   src/generate.cpp
   src/sil.cpp

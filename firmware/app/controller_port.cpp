@@ -13,6 +13,15 @@ static_assert(UPRIGHT_GENERATED_DC_MOTOR == UPRIGHT_CONFIG_DC_MOTOR,
               "the generated controller and the firmware config are for different actuators");
 
 gen::State g_state;
+gen::Gains g_gains = gen::default_gains();
+
+const uint8_t kPidRowAngle = 1;  // MultiWii's pitch row
+const uint8_t kPidRowSpeed = 9;  // MultiWii's vel row
+
+uint8_t clamp_percent(uint8_t& byte) {
+  if (byte > gen::kMaxGainPercent) byte = gen::kMaxGainPercent;
+  return byte;
+}
 
 // x / 2^shift rounded to nearest, as int32 (shift may be 0).
 inline int32_t round_shift(int32_t x, uint8_t shift) {
@@ -49,7 +58,21 @@ int16_t step_rate(int32_t rate) { return saturate16(round_shift(rate, gen::kStep
 
 }  // namespace
 
-void controller_reset(int32_t gyro_bias_q8) { gen::reset(g_state, gyro_bias_q8); }
+void controller_reset(int32_t gyro_bias_q8) {
+  gen::reset(g_state, gyro_bias_q8);
+  gen::set_gains(g_state, g_gains);
+}
+
+void controller_set_pid(MspPid& pid) {
+  gen::GainPercents p;
+  p.angle_kp = clamp_percent(pid.row[kPidRowAngle].p);
+  p.angle_ki = clamp_percent(pid.row[kPidRowAngle].i);
+  p.angle_kd = clamp_percent(pid.row[kPidRowAngle].d);
+  p.speed_kp = clamp_percent(pid.row[kPidRowSpeed].p);
+  p.speed_ki = clamp_percent(pid.row[kPidRowSpeed].i);
+  g_gains = gen::gains_from_percent(p);
+  gen::set_gains(g_state, g_gains);
+}
 
 ActuatorCommand controller_step(const ImuSample& imu, const int16_t accel_zero[3],
                                 int32_t wheel_left, int32_t wheel_right, const DriveCommand& drive) {

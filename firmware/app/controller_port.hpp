@@ -8,6 +8,7 @@
 
 #include <stdint.h>
 
+#include "protocol/msp_messages.hpp"
 #include "safety/health_monitor.hpp"
 
 namespace upright { namespace fw {
@@ -25,8 +26,18 @@ struct ActuatorCommand {
   bool enabled;   // the controller's own arming (fall cut-off, re-arm)
 };
 
-// Resets the controller with the calibrated pitch-rate bias (gyro LSB x 2^-8).
+// Resets the controller with the calibrated pitch-rate bias (gyro LSB x 2^-8);
+// the gains last set by controller_set_pid stay in force.
 void controller_reset(int32_t gyro_bias_q8);
+
+// MSP PID rows -> the controller's run-time gains. Each byte is a percent of
+// the generated (tuned) gain: 100 = as tuned, 0 = off. Row pitch (1) holds
+// the angle loop's P, I, D; row vel (9) the speed loop's P and I (its D is
+// unused). Bytes above the generated kMaxGainPercent are clamped to it, in
+// `pid` too, so that the PID reply shows what is in force; the other rows are
+// kept as sent. Every setting in that range is inside the generated code's
+// proof (manifest.json "runtime_gains").
+void controller_set_pid(MspPid& pid);
 
 // One control step. accel_zero is subtracted from the accelerometer.
 ActuatorCommand controller_step(const ImuSample& imu, const int16_t accel_zero[3],

@@ -36,8 +36,11 @@ const HealthConfig kHealth = {
     samples_within_ms(kSensorFaultDetectMs, kControlRateHz),
     accel_norm_bound_sq(kAccelLsbPerG, -kAccelNormTolerancePermille),
     accel_norm_bound_sq(kAccelLsbPerG, kAccelNormTolerancePermille)};
+// The first arming may come anywhere inside the fall cut-off if the robot is
+// held still (supervisor.hpp): the generated controller, reset at arming,
+// balances from there, as it does when released by hand.
 const SupervisorConfig kSupervisor = {kFallCutoffDecideg, kRearmTiltDecideg,
-                                      samples_within_ms(kRearmHoldMs, kControlRateHz)};
+                                      samples_within_ms(kRearmHoldMs, kControlRateHz), kFallCutoffDecideg};
 const BatteryConfig kBattery = {
     battery_adc_counts(kBatteryCutoffMv, kBatteryDividerPermille, kAdcReferenceMv),
     battery_adc_counts(kBatteryRecoverMv, kBatteryDividerPermille, kAdcReferenceMv),
@@ -72,6 +75,8 @@ uint16_t g_tick;
 bool g_was_armed;
 bool g_calibration_moved;
 ImuSample g_sample;
+ActuatorCommand g_pending;  // computed in the last step, applied at this tick
+bool g_pending_enabled;
 
 // The defaults stored for this spec: every row at 100 percent of the
 // generated gain it scales (rows used: pitch = angle loop, vel = speed loop).
@@ -111,6 +116,7 @@ bool act_on_requests(bool armed) {
   }
   if (g_requests.pid_received) {
     g_params.pid = g_requests.pid;
+    controller_set_pid(g_params.pid);  // into the running controller (clamped)
     g_requests.pid_received = false;
   }
   if (g_requests.acc_calibration && !armed) {
@@ -125,19 +131,44 @@ bool act_on_requests(bool armed) {
   return received;
 }
 
+// x * ratio in Q16, rounded: a 32-bit library division costs about 600
+// cycles on the AVR, a multiply and a byte-aligned shift a tenth of that.
+constexpr int32_t ratio_q16(int32_t numerator, int32_t denominator) {
+  return (numerator * 65536 + denominator / 2) / denominator;
+}
+inline int16_t scale(int16_t x, int32_t ratio) {
+  return static_cast<int16_t>((static_cast<int32_t>(x) * ratio + 32768) >> 16);
+}
+// Stick deflection (+-500) to the spec's speed and turn rate.
+const int32_t kSpeedPerStick = ratio_q16(kMaxSpeedMmS, 500);
+const int32_t kTurnPerStick = ratio_q16(kMaxTurnDps, 500);
+
 DriveCommand drive_command(bool received) {
   const DriveDemand d = drive_demand(g_requests.rc, g_link.fresh(), kDriveMapping);
   DriveCommand c;
-  c.speed_mm_s = static_cast<int16_t>(static_cast<int32_t>(d.forward) * kMaxSpeedMmS / 500);
+  c.speed_mm_s = scale(d.forward, kSpeedPerStick);
   // Stick right (roll above centre) turns clockwise: a negative turn rate.
-  c.turn_dps = static_cast<int16_t>(-static_cast<int32_t>(d.turn) * kMaxTurnDps / 500);
+  c.turn_dps = static_cast<int16_t>(-scale(d.turn, kTurnPerStick));
   c.received = received && g_link.fresh();
   return c;
 }
 
-// The burst read, with bus recovery while reads fail or the sensor is missing.
-bool read_sensor(uint8_t* image) {
-  if (g_driver_fault == kFaultNone && mpu6050_read_image(image)) {
+// The burst read by interrupt, awaited at most this far into the step (timer
+// counts): 18 bytes at 400 kHz take 405 us, half a period at 1 kHz is 500 us.
+const uint8_t kSensorDeadline = kControlTimerTop / 2;
+
+uint8_t g_image[kMpuImageBytes];  // written by the TWI interrupt
+
+// Starts the step's burst read unless the sensor is faulted; returns whether it did.
+bool start_sensor_read() {
+  if (g_driver_fault != kFaultNone) return false;
+  mpu6050_start_read(g_image);
+  return true;
+}
+
+// Awaits the burst; with bus recovery while reads fail or the sensor is missing.
+bool finish_sensor_read(bool started) {
+  if (started && mpu6050_finish_read(kSensorDeadline)) {
     g_recovery_wait = 0;
     return true;
   }
@@ -157,8 +188,16 @@ uint8_t system_fault(bool battery_low) {
   return f;
 }
 
-uint16_t motor_channel(int16_t command, int32_t full_scale) {
-  return static_cast<uint16_t>(1500 + static_cast<int32_t>(command) * 500 / full_scale);
+// Pitch rate about the calibrated bias beyond the calibration's still limit
+// (the supervisor does not arm before calibration, so the bias is known).
+bool moving(const ImuSample& s) {
+  const int32_t rate_q8 = static_cast<int32_t>(s.gyro[1]) * 256 - g_gyro_calibration.bias_q8();
+  const int32_t limit_q8 = static_cast<int32_t>(kCalibrationStillSpreadLsb) * 256;
+  return rate_q8 > limit_q8 || rate_q8 < -limit_q8;
+}
+
+uint16_t motor_channel(int16_t command, int32_t per_full_scale) {
+  return static_cast<uint16_t>(1500 + scale(command, per_full_scale));
 }
 
 void refresh_telemetry(const ActuatorCommand& c, bool armed) {
@@ -173,12 +212,12 @@ void refresh_telemetry(const ActuatorCommand& c, bool armed) {
     g_telemetry.raw_imu.gyro[i] = g_sample.gyro[i];
   }
 #if UPRIGHT_CONFIG_DC_MOTOR
-  const int32_t full = kPwmResolutionCounts;
+  const int32_t per_count = ratio_q16(500, kPwmResolutionCounts);
 #else
-  const int32_t full = kMaxStepRateHz;
+  const int32_t per_count = ratio_q16(500, kMaxStepRateHz);
 #endif
-  g_telemetry.motor.value[0] = motor_channel(actuators_commanded_left(), full);
-  g_telemetry.motor.value[1] = motor_channel(actuators_commanded_right(), full);
+  g_telemetry.motor.value[0] = motor_channel(actuators_commanded_left(), per_count);
+  g_telemetry.motor.value[1] = motor_channel(actuators_commanded_right(), per_count);
   const bool fresh = g_link.fresh();
   for (uint8_t i = 0; i < kMspChannels; ++i) {
     g_telemetry.rc.value[i] = fresh ? g_requests.rc.value[i] : kMspRcCentre;
@@ -200,6 +239,7 @@ void robot_init() {
   actuators_apply(0, 0, false);
   WatchedEepromStore eeprom;
   load_tuned_params(eeprom, kConfigId, default_params(), g_params);
+  controller_set_pid(g_params.pid);  // the stored gains, or the generated defaults
   g_telemetry.ident.version = 230;     // MultiWii 2.3 protocol level, as EZ-GUI expects
   g_telemetry.ident.multitype = 3;     // QUADX: what BalancingWii reports
   g_telemetry.ident.msp_version = 0;
@@ -219,10 +259,18 @@ void robot_step(uint8_t missed_ticks) {
   } else {
     g_overrun_run = 0;
   }
+  // The command computed in the last step takes effect at this tick: one
+  // period of computation delay, fixed and free of the step's jitter, as the
+  // controller was designed and verified for (MIL's output timing).
+  actuators_apply(g_pending.left, g_pending.right, g_pending_enabled);
+
+  // The burst crosses the bus while the link is served.
+  const bool reading = start_sensor_read();
+  serve_link();  // answered from the last step's telemetry
   const bool received = act_on_requests(g_supervisor.armed());
 
-  uint8_t image[kMpuImageBytes];
-  const bool read_ok = read_sensor(image);
+  const bool read_ok = finish_sensor_read(reading);
+  const uint8_t* image = g_image;
   const uint8_t sensor_fault = worse_fault(g_driver_fault, g_health.update(image, read_ok));
   if (read_ok) {
     parse_mpu6050_image(image, g_sample);
@@ -244,7 +292,7 @@ void robot_step(uint8_t missed_ticks) {
                               actuators_wheel_right(), drive_command(received));
   }
   const SupervisorInputs in = {sensor_fault, system_fault(battery_low), g_gyro_calibration.done(),
-                               command.tilt_decideg};
+                               command.tilt_decideg, moving(g_sample)};
   const bool armed = g_supervisor.update(in);
   if (armed && !g_was_armed) {
     // Fresh integrators after every (re-)arm; the filter re-seeds from gravity.
@@ -253,7 +301,10 @@ void robot_step(uint8_t missed_ticks) {
   }
   g_was_armed = armed;
   const bool enabled = armed && command.enabled;
-  actuators_apply(command.left, command.right, enabled);
+  // Stopping does not wait for the next tick.
+  if (!enabled) actuators_apply(0, 0, false);
+  g_pending = command;
+  g_pending_enabled = enabled;
 
   if (led_on(g_supervisor.fault_code(), armed, g_tick, kLedSlotShift)) {
     PORTB |= pins::kLed;
@@ -262,7 +313,6 @@ void robot_step(uint8_t missed_ticks) {
   }
   ++g_tick;
   refresh_telemetry(command, armed);
-  serve_link();
   g_busy_us = control_timer_elapsed_us();
 }
 

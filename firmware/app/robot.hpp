@@ -1,10 +1,12 @@
 // The robot's control step and its link: everything the main loop does once
 // per control-timer tick, in a fixed order so the step's time is bounded:
-//   1. act on the MSP requests that arrived during the last step
-//   2. read the MPU6050 (14-byte burst), judge its health
-//   3. battery, link watchdog, calibration
-//   4. the generated controller, the supervisor, the motors, the LED
-//   5. refresh the telemetry, answer at most a bounded number of received bytes
+//   1. start the MPU6050's 14-byte burst read (interrupt-driven)
+//   2. while it crosses the bus: answer at most a bounded number of received
+//      bytes (from the last step's telemetry), act on the requests
+//   3. await the burst (asleep, bounded), judge its health; calibration
+//   4. battery, link watchdog
+//   5. the generated controller, the supervisor, the motors, the LED
+//   6. refresh the telemetry
 #pragma once
 
 #include <stdint.h>

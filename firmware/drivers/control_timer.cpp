@@ -44,6 +44,26 @@ uint8_t control_timer_wait() {
   return missed;
 }
 
+bool control_timer_sleep_until(bool (*done)(), uint8_t deadline) {
+  OCR2B = deadline;
+  TIFR2 = _BV(OCF2B);
+  TIMSK2 |= _BV(OCIE2B);
+  set_sleep_mode(SLEEP_MODE_IDLE);
+  bool finished;
+  for (;;) {
+    cli();
+    finished = done();
+    if (finished || g_ticks != g_taken || TCNT2 >= deadline) break;
+    sleep_enable();
+    sei();  // as in control_timer_wait: no wake-up can slip in before the sleep
+    sleep_cpu();
+    sleep_disable();
+  }
+  sei();
+  TIMSK2 &= static_cast<uint8_t>(~_BV(OCIE2B));
+  return finished;
+}
+
 uint16_t control_timer_elapsed_us() {
   const uint8_t sreg = SREG;
   cli();
@@ -64,3 +84,5 @@ uint16_t control_timer_elapsed_us() {
 }}  // namespace upright::fw
 
 ISR(TIMER2_COMPA_vect) { ++upright::fw::g_ticks; }
+// Only wakes control_timer_sleep_until at its deadline.
+EMPTY_INTERRUPT(TIMER2_COMPB_vect);

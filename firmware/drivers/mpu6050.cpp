@@ -2,6 +2,7 @@
 
 #include <util/delay.h>
 
+#include "drivers/control_timer.hpp"
 #include "drivers/twi.hpp"
 #include "upright_firmware_config.hpp"
 
@@ -49,6 +50,17 @@ uint8_t mpu6050_init() { return configure(true); }
 
 bool mpu6050_read_image(uint8_t* image) {
   return twi_read_registers(config::kImuAddress, kRegAccelXoutH, image, kMpuImageBytes) == kTwiOk;
+}
+
+void mpu6050_start_read(uint8_t* image) {
+  twi_burst_start(config::kImuAddress, kRegAccelXoutH, image, kMpuImageBytes);
+}
+
+bool mpu6050_finish_read(uint8_t deadline) {
+  control_timer_sleep_until(twi_burst_finished, deadline);
+  const TwiBurst state = twi_burst_state();
+  if (state == kTwiBurstBusy) twi_burst_abort(config::kTwiBitRate);
+  return state == kTwiBurstDone;
 }
 
 uint8_t mpu6050_recover() {

@@ -1,5 +1,6 @@
 #include "drivers/twi.hpp"
 
+#include <avr/interrupt.h>
 #include <avr/io.h>
 #include <util/delay.h>
 
@@ -21,7 +22,7 @@ bool wait_for_twint() {
   return false;
 }
 
-bool nacked(uint8_t status) { return status == 0x20 || status == 0x30 || status == 0x48; }
+inline __attribute__((always_inline)) bool nacked(uint8_t status) { return status == 0x20 || status == 0x30 || status == 0x48; }
 
 TwiResult command(uint8_t control) {
   TWCR = static_cast<uint8_t>(control | _BV(TWINT) | _BV(TWEN));
@@ -42,6 +43,98 @@ TwiResult begin(uint8_t address, uint8_t reg) {
   TwiResult r = send_byte(static_cast<uint8_t>(address << 1));
   if (r == kTwiOk) r = send_byte(reg);
   return r;
+}
+
+// The burst in flight, shared with the TWI interrupt.
+struct Burst {
+  uint8_t* out;
+  uint8_t count;
+  uint8_t received;
+  uint8_t address;
+  uint8_t reg;
+  uint8_t phase;
+};
+Burst g_burst;
+volatile uint8_t g_burst_state = kTwiBurstIdle;
+
+enum Phase : uint8_t { kStart, kAddressWrite, kRegister, kRepeatedStart, kAddressRead, kReceiving };
+
+const uint8_t kGo = _BV(TWINT) | _BV(TWEN) | _BV(TWIE);
+
+// Inlined into the interrupt: a call from it would make it save every
+// call-clobbered register (about 60 cycles per byte).
+inline __attribute__((always_inline)) void burst_end(uint8_t state) {
+  TWCR = _BV(TWINT) | _BV(TWEN) | _BV(TWSTO);  // STOP, interrupt off
+  g_burst_state = state;
+}
+
+// ACK every byte but the last, which the master NACKs to end the read.
+inline __attribute__((always_inline)) void receive_next() {
+  TWCR = static_cast<uint8_t>(kGo | (g_burst.received + 1 < g_burst.count ? _BV(TWEA) : 0));
+}
+
+}  // namespace
+
+void twi_burst_start(uint8_t address, uint8_t reg, uint8_t* out, uint8_t count) {
+  g_burst.out = out;
+  g_burst.count = count;
+  g_burst.received = 0;
+  g_burst.address = address;
+  g_burst.reg = reg;
+  g_burst.phase = kStart;
+  g_burst_state = kTwiBurstBusy;
+  TWCR = kGo | _BV(TWSTA);
+}
+
+TwiBurst twi_burst_state() { return static_cast<TwiBurst>(g_burst_state); }
+
+void twi_burst_abort(uint8_t bit_rate) {
+  TWCR = _BV(TWINT) | _BV(TWEN) | _BV(TWSTO);
+  g_burst_state = kTwiBurstFailed;
+  TWCR = 0;
+  twi_init(bit_rate);
+}
+
+// One bus step per interrupt; as the polled driver, it reads only the NACK
+// codes of TWSR, which simavr 1.6 and the chip agree on.
+namespace {
+
+inline __attribute__((always_inline)) void on_twi_interrupt() {
+  Burst& b = g_burst;
+  if (b.phase == kReceiving) {  // 14 of the burst's 19 interrupts: first
+    b.out[b.received] = TWDR;
+    if (++b.received == b.count) return burst_end(kTwiBurstDone);
+    return receive_next();
+  }
+  const bool nack = nacked(TWSR & 0xF8);
+  switch (b.phase) {
+    case kStart:
+      TWDR = static_cast<uint8_t>(b.address << 1);
+      b.phase = kAddressWrite;
+      TWCR = kGo;
+      break;
+    case kAddressWrite:
+      if (nack) return burst_end(kTwiBurstFailed);
+      TWDR = b.reg;
+      b.phase = kRegister;
+      TWCR = kGo;
+      break;
+    case kRegister:
+      if (nack) return burst_end(kTwiBurstFailed);
+      b.phase = kRepeatedStart;
+      TWCR = kGo | _BV(TWSTA);
+      break;
+    case kRepeatedStart:
+      TWDR = static_cast<uint8_t>((b.address << 1) | 1);
+      b.phase = kAddressRead;
+      TWCR = kGo;
+      break;
+    default:  // kAddressRead
+      if (nack) return burst_end(kTwiBurstFailed);
+      b.phase = kReceiving;
+      receive_next();
+      break;
+  }
 }
 
 }  // namespace
@@ -103,3 +196,5 @@ bool twi_recover_bus(uint8_t bit_rate) {
 }
 
 }}  // namespace upright::fw
+
+ISR(TWI_vect) { upright::fw::on_twi_interrupt(); }

@@ -26,8 +26,9 @@ bool motion_bytes_zero(const uint8_t* image) {
 uint32_t accel_norm_sq(const uint8_t* image) {
   uint32_t sum = 0;
   for (uint8_t axis = 0; axis < 3; ++axis) {
-    const int32_t a = big_endian_i16(image + 2 * axis);
-    sum += static_cast<uint32_t>(a * a);  // each term <= 2^30, the sum < 2^32
+    // int16 x int16 widened: avr-gcc's 16 x 16 -> 32 multiply, not 32 x 32.
+    const int16_t a = big_endian_i16(image + 2 * axis);
+    sum += static_cast<uint32_t>(static_cast<int32_t>(a) * a);  // each term <= 2^30, the sum < 2^32
   }
   return sum;
 }

@@ -19,7 +19,12 @@ bool Supervisor::update(const SupervisorInputs& in) {
   }
 
   if (active != kFaultNone) reported_ = active;
-  if (active != kFaultNone || !in.calibrated || beyond(in.tilt, config_.rearm_tilt)) {
+  // Beyond the re-arm angle only for the first arming, and only held still:
+  // a moving sample there restarts the hold.
+  const bool held_first = arm_count_ == 0 && !in.moving;
+  const int16_t bound = held_first && config_.first_arm_tilt > config_.rearm_tilt ? config_.first_arm_tilt
+                                                                                   : config_.rearm_tilt;
+  if (active != kFaultNone || !in.calibrated || beyond(in.tilt, bound)) {
     upright_run_ = 0;
     return false;
   }

@@ -5,7 +5,15 @@
 // the gyro is calibrated, and the tilt has stayed within the re-arm angle for
 // the hold time; the same rule re-arms it after a fault clears or after it is
 // stood up again following a fall. While armed, any fault or a tilt beyond
-// the fall cut-off disarms it at once. Angles are in whatever integer unit
+// the fall cut-off disarms it at once.
+//
+// The first arming after power-up may also happen further from upright,
+// within first_arm_tilt, but only while the robot is held still: a user
+// holds it at whatever lean it has while it boots and calibrates, and lets
+// go once it is armed, and the controller recovers from anywhere inside the
+// fall cut-off. A robot that moves (pitch rate beyond the calibration's
+// still limit) during that hold, or that has been armed before, must come
+// within the re-arm angle. Angles are in whatever integer unit
 // the caller's tilt estimate uses (the bounds come in the same unit).
 #pragma once
 
@@ -19,6 +27,7 @@ struct SupervisorConfig {
   int16_t fall_cutoff;         // |tilt| above this while armed: fall
   int16_t rearm_tilt;          // |tilt| at most this ...
   uint16_t rearm_hold_samples; // ... for this many consecutive steps to arm
+  int16_t first_arm_tilt;      // the first arming: |tilt| at most this while still (0: rearm_tilt)
 };
 
 struct SupervisorInputs {
@@ -26,6 +35,7 @@ struct SupervisorInputs {
   uint8_t system_fault;   // battery, overruns, calibration
   bool calibrated;        // gyro bias known
   int16_t tilt;
+  bool moving;            // pitch rate beyond the still limit this step
 };
 
 class Supervisor {

@@ -1,6 +1,6 @@
 // The parameters that live in EEPROM: the MSP PID table that SET_PID edits
-// (how its bytes scale onto the generated controller's gains is the main
-// loop's mapping) and the accelerometer zero from ACC_CALIBRATION. SET_PID
+// (each byte a percent of a generated gain; the mapping and its clamp are
+// controller_set_pid's, firmware/app/controller_port.hpp) and the accelerometer zero from ACC_CALIBRATION. SET_PID
 // changes the copy in RAM; EEPROM_WRITE stores it with store_tuned_params.
 #pragma once
 

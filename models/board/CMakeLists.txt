@@ -8,7 +8,8 @@ add_library(upright_board
   src/uart_link.cpp
   src/msp_frames.cpp
   src/function_profiler.cpp
-  src/pil_board.cpp)
+  src/pil_board.cpp
+  src/controller_harness.cpp)
 target_include_directories(upright_board PUBLIC include PRIVATE src)
 target_link_libraries(upright_board PUBLIC upright_plant upright_sensors upright_spec PRIVATE upright_simavr)
 # simavr's headers use zero-length arrays and C designators.

@@ -222,6 +222,27 @@ TEST(Supervisor, FallCutOffAtExactlyTheAngle) {
   EXPECT_EQ(k, kSupervisorConfig.rearm_hold_samples);
 }
 
+// The first arming may come from a tilt held still inside the fall cut-off
+// (the user lets go once it is armed); never while moving, never again.
+TEST(Supervisor, FirstArmingHeldStillInsideTheCutOff) {
+  SupervisorConfig config = kSupervisorConfig;
+  config.first_arm_tilt = 450;
+  Supervisor s(config);
+  const SupervisorInputs shaking = {kFaultNone, kFaultNone, true, 100, true};
+  const SupervisorInputs held = {kFaultNone, kFaultNone, true, 100, false};
+  for (int k = 0; k < 2000; ++k) EXPECT_FALSE(s.update(k % 2 ? held : shaking));
+  EXPECT_FALSE(s.update(shaking));
+  int k = 1;
+  while (!s.update(held)) ++k;
+  EXPECT_EQ(k, config.rearm_hold_samples);
+  EXPECT_FALSE(s.update(healthy(451)));
+  EXPECT_EQ(s.fault_code(), kFaultFall);
+  for (int j = 0; j < 2000; ++j) EXPECT_FALSE(s.update(held));
+  k = 1;
+  while (!s.update(healthy(50))) ++k;
+  EXPECT_EQ(k, config.rearm_hold_samples);
+}
+
 TEST(Supervisor, LowBatteryDisarmsAndBlocksArming) {
   Supervisor s(kSupervisorConfig);
   while (!s.update(healthy(0))) {}

@@ -56,6 +56,15 @@ TEST(Overflow, MillionStepsOfExtremesAndRandomWalks) {
     if (step % 20000 == 0) {
       const int32_t bias = static_cast<int32_t>(pick(0, 2)) == 0 ? INT32_MAX : static_cast<int32_t>(pick(INT32_MIN / 2, INT32_MAX / 2));
       gen::reset(s, step % 40000 == 0 ? -bias : bias);
+      // Run-time gains anywhere in their settable range (and beyond: clamped).
+      auto percent = [&] { return static_cast<uint8_t>(pick(0, 3) == 0 ? pick(0, 255) : gen::kMaxGainPercent); };
+      gen::GainPercents p;
+      p.speed_kp = percent();
+      p.speed_ki = percent();
+      p.angle_kp = percent();
+      p.angle_ki = percent();
+      p.angle_kd = percent();
+      gen::set_gains(s, gen::gains_from_percent(p));
     }
     const int mode = static_cast<int>((step / 5000) % 3);
     int16_t* fields[] = {&in.accel_x, &in.accel_z, &in.gyro_y};

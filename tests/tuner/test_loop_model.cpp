@@ -80,3 +80,37 @@ TEST(ClosedLoop, PushResponseScalesWithTheImpulse) {
 }
 
 }  // namespace
+
+namespace {
+
+// From boot the filter reads the accelerometer's zero-g bias as tilt; the
+// speed integrator must work it off. A scenario that starts balanced starts
+// trimmed, so the bias drops out of it.
+TEST(ClosedLoop, AccelerometerBiasActsFromBootOnly) {
+  const RobotSpec spec = seed();
+  const LoopPlant p = make_loop_plant(spec);
+  const auto& b = spec.imu.accel_bias_m_s2;  // seed: 25 mg on x, 40 mg on z
+  EXPECT_NEAR(p.accel_tilt_bias_rad, -b[0] / (standard_gravity_m_s2 + b[2]), 1e-5);
+  EXPECT_LT(p.accel_tilt_bias_rad, -0.02);
+  LoopPlant unbiased = p;
+  unbiased.accel_tilt_bias_rad = 0;
+  const ControllerDesign design = make_controller_design(spec, balancing_gains());
+  const ClosedLoop biased_loop(p, design), clean_loop(unbiased, design);
+  Scenario boot;
+  boot.initial_tilt_rad = 0.1;
+  boot.duration_s = 2;
+  Scenario push;
+  push.push_N_s = 0.2;
+  push.push_at_s = 0.2;
+  push.duration_s = 2;
+  const Response pb = biased_loop.simulate(push), pc = clean_loop.simulate(push);
+  for (size_t k = 0; k < pb.tilt_rad.size(); ++k) ASSERT_EQ(pb.tilt_rad[k], pc.tilt_rad[k]) << k;
+  // From boot the bias moves the robot: it must tilt against the false reading.
+  const Response bb = biased_loop.simulate(boot), bc = clean_loop.simulate(boot);
+  double largest = 0;
+  for (size_t k = 0; k < bb.ground_speed_m_s.size(); ++k)
+    largest = std::max(largest, std::fabs(bb.ground_speed_m_s[k] - bc.ground_speed_m_s[k]));
+  EXPECT_GT(largest, 0.01);
+}
+
+}  // namespace

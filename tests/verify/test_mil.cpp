@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <memory>
 
 #include "test_support.hpp"
 #include "upright/verify.hpp"
@@ -40,7 +41,9 @@ TEST(Mil, OutputIsAppliedOnePeriodLate) {
   sc.name = "probe";
   sc.duration_s = 0.06;
   ScriptedController controller;
-  const MilRun run = run_mil(r.spec, sc, controller);
+  MilOptions options;
+  options.trim_s = 0;  // the script starts at the scenario's first step
+  const MilRun run = run_mil(r.spec, sc, controller, options);
   const double T = r.spec.mcu.control_period_s();
   ASSERT_EQ(run.samples.size(), 30u);
   EXPECT_EQ(run.samples[0].step_rate_hz[0], 0.0);
@@ -73,7 +76,9 @@ TEST(Mil, RecordedInputsReplayBitForBit) {
   Scenario sc = test::scenario(r.spec, "speed_step");
   sc.duration_s = 1.0;
   ReferenceLoopController controller(r.design);
-  const MilRun run = run_mil(r.spec, sc, controller);
+  MilOptions options;
+  options.trim_s = 0;  // every step the controller took is recorded
+  const MilRun run = run_mil(r.spec, sc, controller, options);
   ASSERT_GT(run.samples.size(), 10u);
   ReferenceController replay(r.design);
   replay.reset(run.gyro_bias_lsb);
@@ -246,6 +251,29 @@ TEST(Suite, EveryScenarioAtEveryCorner) {
   for (size_t at = 0; (at = table.find("FAIL\n", at)) != std::string::npos; ++at) ++rows;
   EXPECT_EQ(rows, expected);
   EXPECT_EQ(table.find("all 27 runs meet the requirements") != std::string::npos, all_passed(runs));
+}
+
+}  // namespace
+
+namespace {
+
+// Issue 4's proof: the committed (tuned) seed design meets every requirement
+// of the seed spec in every scenario at every robustness corner on the
+// nonlinear plant with the MPU6050 model, noise on.
+TEST(Mil, CommittedSeedDesignMeetsTheSpecAtEveryCorner) {
+  const auto r = test::seed_robot();
+  const auto runs = run_scenarios(r.spec, [&r] { return std::make_unique<ReferenceLoopController>(r.design); });
+  std::cout << requirements_table(runs, r.spec, "MIL");
+  ASSERT_EQ(runs.size(), 27u);
+  double worst_settling = 0;
+  for (const VerifiedRun& v : runs) {
+    EXPECT_FALSE(v.run.metrics.fell) << v.run.scenario << " @ " << v.run.corner;
+    EXPECT_EQ(v.run.metrics.lost_full_steps, 0) << v.run.scenario << " @ " << v.run.corner;
+    EXPECT_LE(v.run.metrics.overshoot_fraction, r.spec.requirements.max_overshoot_fraction);
+    worst_settling = std::max(worst_settling, v.run.metrics.settling_time_s);
+  }
+  EXPECT_TRUE(all_passed(runs));
+  EXPECT_LE(worst_settling, r.spec.requirements.settling_time_s);
 }
 
 }  // namespace

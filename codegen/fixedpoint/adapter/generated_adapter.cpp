@@ -40,9 +40,20 @@ class Adapter final : public GeneratedController {
     return r;
   }
 
+  void set_gain_percents(const GainPercents& p) override {
+    auto byte = [](int percent) { return static_cast<uint8_t>(percent < 0 ? 0 : percent > 255 ? 255 : percent); };
+    gen::GainPercents g;
+    g.speed_kp = byte(p.speed_kp);
+    g.speed_ki = byte(p.speed_ki);
+    g.angle_kp = byte(p.angle_kp);
+    g.angle_ki = byte(p.angle_ki);
+    g.angle_kd = byte(p.angle_kd);
+    gen::set_gains(s_, gen::gains_from_percent(g));
+  }
+
   RawState state() const override {
     RawState r;
-    r.gyro_bias_q8 = s_.gyro_bias_q8;
+    r.gyro_bias = s_.gyro_bias;
     r.tilt = s_.tilt;
     r.tilt_rate = s_.tilt_rate;
     r.speed_integral = s_.speed_integral;

@@ -5,10 +5,13 @@
 // that the two agree (measured error <= bound).
 #include "upright/fixed_point_plan.hpp"
 
+#include "fixed_atan.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 namespace upright::fixedpoint {
@@ -38,16 +41,38 @@ InputDomain input_domain(const ControllerDesign& d) {
   return dom;
 }
 
+ControllerDesign with_gain_percents(const ControllerDesign& design, const GainPercents& p, int max_percent) {
+  ControllerDesign d = design;
+  auto scaled = [&](double g, int percent) { return g * std::clamp(percent, 0, max_percent) / 100.0; };
+  d.gains.speed_kp = scaled(design.gains.speed_kp, p.speed_kp);
+  d.gains.speed_ki = scaled(design.gains.speed_ki, p.speed_ki);
+  d.gains.angle_kp = scaled(design.gains.angle_kp, p.angle_kp);
+  d.gains.angle_ki = scaled(design.gains.angle_ki, p.angle_ki);
+  d.gains.angle_kd = scaled(design.gains.angle_kd, p.angle_kd);
+  return d;
+}
+
 namespace {
 
 constexpr double two31 = 2147483648.0;
-constexpr double two62 = 4611686018427387904.0;
 // Slack for the reference's own double rounding (a few ulps of each value).
 constexpr double reference_relative_slack = 1e-12;
+// The tilt is accumulated with this many bits below its format.
+constexpr int tilt_extension_bits = 8;
+// The tilt rate's fraction bits (gyro LSB): the most that keep the low-pass's
+// difference (twice the +-65535 LSB range) inside int32.
+constexpr int rate_frac = 14;
 
 double amax(double lo, double hi) { return std::max(std::fabs(lo), std::fabs(hi)); }
 
 int floor_div8(int f) { return f >= 0 ? f / 8 * 8 : -((-f + 7) / 8 * 8); }
+
+// The largest shift <= s that the AVR does cheaply: a whole number of bytes
+// and at most two more bits, either way (avr-gcc -Os loops on other counts).
+int cheap_shift(int s) {
+  while (std::abs(s) % 8 > 2) --s;
+  return s;
+}
 
 // A value flowing through the step: range of the fixed-point value (SI),
 // error bound against the reference (SI), and its format.
@@ -58,34 +83,37 @@ struct Val {
   double raw_mag() const { return mag() / f.lsb(); }
 };
 
-struct Gain {
-  int64_t k = 0;
-  int shift = 0;
-  double quantised = 0;  // the real gain the integers represent
-};
+// The two products of the template: mul_hi (x int32 x k int32 / 2^32, at
+// most 3 below exact) and mul16_hi (x int16 x k int32 / 2^16, at most 1 below).
+enum class Mul { hi32, hi16 };
+
+Val symmetric(const Format& f, double mag) {
+  Val v;
+  v.f = f;
+  v.hi = mag;
+  v.lo = -mag;
+  return v;
+}
 
 class Analyser {
  public:
-  Analyser(const RobotSpec& spec, const ControllerDesign& d, bool aligned) : spec_(spec), d_(d), aligned_(aligned) {
+  Analyser(const RobotSpec& spec, const ControllerDesign& d, int max_gain_percent)
+      : spec_(spec), d_(d), max_gain_percent(max_gain_percent) {
     plan_.dc_motor = d.structure == ControllerStructure::cascade_with_motor_speed_pid;
-    plan_.byte_aligned = aligned;
+    plan_.byte_aligned = true;
+    plan_.max_gain_percent = max_gain_percent;
   }
 
   FixedPointPlan run();
 
  private:
-  int choose_frac(double max_abs, const std::string& what) const {
-    if (!(max_abs > 0) || !std::isfinite(max_abs)) throw FixedPointError(fmt::format("{}: range is not finite", what));
-    int f = static_cast<int>(std::floor(std::log2((two31 - 4) / (max_abs * (1 + 1e-9)))));
-    if (aligned_) f = floor_div8(f);
-    return f;
-  }
-
   Format format(const std::string& unit_name, double unit, double max_abs, const std::string& what) const {
+    const double m = max_abs / unit;
+    if (!(m > 0) || !std::isfinite(m)) throw FixedPointError(fmt::format("{}: range is not finite", what));
     Format f;
     f.unit = unit;
     f.unit_name = unit_name;
-    f.frac = choose_frac(max_abs / unit, what);
+    f.frac = floor_div8(static_cast<int>(std::floor(std::log2((two31 - 4) / (m * (1 + 1e-9))))));
     return f;
   }
 
@@ -93,40 +121,56 @@ class Analyser {
     plan_.constants.push_back({name, ctype, value, comment});
   }
 
-  // Integer gain and shift for out_raw = round(in_raw * k / 2^shift) with out = c * in (SI).
-  Gain make_gain(const std::string& name, double c, const Format& in, const Format& out, double in_raw_mag,
-                 const std::string& what) {
-    Gain g;
-    const double r = c * in.lsb() / out.lsb();
-    if (r != 0) {
-      int s = static_cast<int>(std::floor(std::log2((two31 - 1) / std::fabs(r))));
-      if (s < 0) throw FixedPointError(fmt::format("{}: gain {} does not fit 32 bits", name, c));
-      // The 64-bit product must not overflow either.
-      if (in_raw_mag > 0) s = std::min(s, static_cast<int>(std::floor(std::log2(two62 / (std::fabs(r) * (in_raw_mag + 1))))));
-      s = std::min(s, 62);
-      if (aligned_) s = std::max(0, floor_div8(s));
-      g.shift = s;
-      g.k = static_cast<int64_t>(std::llround(std::ldexp(r, s)));
-      if (static_cast<double>(std::llabs(g.k)) * in_raw_mag >= two62)
-        throw FixedPointError(fmt::format("{}: product overflows 64 bits (gain {} x input {:.4g})", name, g.k, in_raw_mag));
-    }
-    g.quantised = static_cast<double>(g.k) * out.lsb() / (in.lsb() * std::ldexp(1.0, g.shift));
-    add_constant("k" + name, "int32_t", g.k,
-                 fmt::format("{:.9g} {}: {} (raw x {} / 2^{})", c, what, fmt::format("{}", in.unit_name) + " -> " + out.unit_name,
-                             g.k, g.shift));
-    add_constant("k" + name + "Shift", "uint8_t", g.shift, "");  // the comment is on the gain
-    return g;
-  }
-
-  // out = c * x: the template's scale(x, kName, kNameShift).
-  Val scale(const std::string& name, const Val& x, double c, const Format& out, const std::string& what) {
-    const Gain g = make_gain(name, c, x.f, out, x.raw_mag(), what);
-    const double rnd = g.shift > 0 ? 0.5 * out.lsb() : 0.0;
+  // out = c x through mul_hi / mul16_hi and shift(., s): k = c_raw 2^(base + s).
+  // A run-time gain is settable up to max_gain_percent of c; the range and
+  // the error hold over that whole range (k rounded once more when scaled).
+  Val product(const std::string& name, Mul kind, const Val& x, double c, const Format& out, const std::string& what,
+              const std::string& runtime_field = "") {
+    const bool runtime = !runtime_field.empty();
+    const double gmax = runtime ? max_gain_percent / 100.0 : 1.0;
+    const int base = kind == Mul::hi32 ? 32 : 16;
+    if (kind == Mul::hi16 && x.raw_mag() > 32768.5)
+      throw FixedPointError(fmt::format("{}: input does not fit int16 ({:.6g} raw)", name, x.raw_mag()));
+    if (kind == Mul::hi32 && x.raw_mag() > two31 - 2)
+      throw FixedPointError(fmt::format("{}: input does not fit int32", name));
+    const double r = c * x.f.lsb() / out.lsb();
+    int s = 24;
+    if (r != 0) s = std::clamp(cheap_shift(static_cast<int>(std::floor(std::log2((two31 - 4) / (std::fabs(r) * gmax)))) - base), -24, 24);
+    const int64_t k = std::llround(std::ldexp(r, base + s));
+    if (std::fabs(static_cast<double>(k)) * gmax >= two31 - 2)
+      throw FixedPointError(fmt::format("{}: gain {} does not fit 32 bits", name, c));
+    const double k_si = out.lsb() / (x.f.lsb() * std::ldexp(1.0, base + s));  // real gain per unit of k
+    const double quantised = static_cast<double>(k) * k_si;
+    // A run-time gain is rounded twice: the default, then its scaling.
+    const double gain_err = runtime ? 2.0 * k_si : std::fabs(quantised - c);
+    const double e_mul = kind == Mul::hi32 ? 3.0 : 1.0;
+    const double rnd_raw = s > 0 ? e_mul * std::ldexp(1.0, -s) + 1.0 : e_mul * std::ldexp(1.0, -s);
+    const double c_max = std::fabs(c) * gmax + gain_err;
     Val v;
     v.f = out;
-    v.lo = std::min(g.quantised * x.lo, g.quantised * x.hi) - rnd;
-    v.hi = std::max(g.quantised * x.lo, g.quantised * x.hi) + rnd;
-    v.err = std::fabs(g.quantised) * x.err + std::fabs(g.quantised - c) * (x.mag() + x.err) + rnd;
+    v.hi = c_max * x.mag() + rnd_raw * out.lsb();
+    v.lo = -v.hi;
+    if (!runtime && c_max * x.mag() == 0) v.lo = v.hi = 0;
+    v.err = c_max * x.err + gain_err * (x.mag() + x.err) + rnd_raw * out.lsb();
+    if (v.raw_mag() > two31 - 2)
+      throw FixedPointError(fmt::format("{}: product {:.6g} does not fit int32 at 2^-{} {}", name, v.mag(), out.frac,
+                                        out.unit_name));
+    const std::string comment =
+        fmt::format("{:.9g} {}: {} -> {} (mul{}_hi(x, k) shifted by {})", c, what, x.f.unit_name, out.unit_name,
+                    kind == Mul::hi32 ? "" : "16", s);
+    add_constant("k" + name, "int32_t", k, runtime ? "default: " + comment : comment);
+    add_constant("k" + name + "Shift", "int8_t", s, "");
+    if (runtime) {
+      RuntimeGain g;
+      g.name = name;
+      g.field = runtime_field;
+      g.default_value = c;
+      g.unit = what;
+      g.default_k = k;
+      g.shift = s;
+      g.si_per_k = k_si;
+      plan_.runtime_gains.push_back(g);
+    }
     return v;
   }
 
@@ -145,9 +189,10 @@ class Analyser {
     return id;
   }
 
-  // clamp(x, +-limit) at a declared site.
-  Val clamp(const std::string& name, const Val& x, double limit, const std::string& what) {
-    const double lq = limit_constant(name, limit, x.f, what);
+  // clamp(x, +-limit) at a declared site (1-Lipschitz: the error passes).
+  Val clamp(const std::string& name, const Val& x, double limit, const std::string& what, bool new_constant = true) {
+    const double lq = new_constant ? limit_constant(name, limit, x.f, what)
+                                   : std::llround(limit / x.f.lsb()) * x.f.lsb();
     declare_site(name);
     Val v = x;
     v.lo = std::clamp(x.lo, -lq, lq);
@@ -170,15 +215,24 @@ class Analyser {
     return v;
   }
 
-  // A value stored in an int32 field: its range must fit.
+  // A value held in an int32: its range must fit.
   void check_fits(const std::string& name, const Val& v) const {
     if (v.raw_mag() > two31 - 2)
       throw FixedPointError(fmt::format("{}: range +-{:.6g} does not fit int32 at 2^-{} {}", name, v.mag(), v.f.frac,
                                         v.f.unit_name));
   }
 
+  // A sum formed in an int32 before its clamp: each term fitting is not
+  // enough, the sum must fit too.
+  Val sum(const std::string& name, const Val& a, const Val& b, double sign) const {
+    const Val v = add(a, b, sign);
+    check_fits(name, v);
+    return v;
+  }
+
   Signal& record(const std::string& name, const std::string& block, const std::string& si_unit, const Val& v,
                  ErrorKind kind, bool saturates = false) {
+    check_fits(name, v);
     Signal s;
     s.name = name;
     s.block = block;
@@ -193,209 +247,167 @@ class Analyser {
     return plan_.signals.back();
   }
 
-  void design_atan(double budget_rad);
+  void atan_block();
   void tilt_block();
+  void rate_block();
   void command_block();
   void encoder_block();
   void control_blocks();
+  Val lowpass(const std::string& name, const Val& in, double beta, const std::string& what);
 
   const RobotSpec& spec_;
   const ControllerDesign& d_;
-  bool aligned_;
+  const int max_gain_percent;  // run-time gains: settable from 0 to this percent of the default
   FixedPointPlan plan_;
-  // Group formats.
-  Format angle_, gyro_, wheel_, speed_, setpoint_, turn_, duty_, step_rate_;
-  // Signals carried between blocks.
-  Val tilt_, tilt_rate_, speed_command_, turn_command_, wheel_left_, wheel_right_;
+  Format angle_, rate_, wheel_, setpoint_, duty_, step_rate_;
+  Val measured_, tilt_, tilt_rate_, speed_command_, turn_command_, wheel_left_, wheel_right_;
   double tilt_error_steady_ = 0;
 };
 
 // ---------------------------------------------------------------- atan2
 
-constexpr int atan_q = 24;  // the polynomial's internal format (byte-aligned shifts)
-
-int64_t round_shift(int64_t x, int s) { return s == 0 ? x : (x + (int64_t{1} << (s - 1))) >> s; }
-
-// atan(t) for t = t_q16 / 2^16 in [0, 1], result Q24 rad; as in the template.
-int32_t atan_poly(const std::vector<int32_t>& c, uint32_t t_q16) {
-  const int32_t t24 = static_cast<int32_t>(t_q16 << 8);
-  const int32_t u = static_cast<int32_t>(round_shift(int64_t{t24} * t24, atan_q));
-  int64_t acc = c.back();
-  for (size_t k = c.size() - 1; k-- > 0;) acc = c[k] + round_shift(acc * u, atan_q);
-  return static_cast<int32_t>(round_shift(acc * t24, atan_q));
+void Analyser::atan_block() {
+  // The tilt format first: the filter's invariant |tilt| <= pi + tau max rate.
+  const double rate_max = (32768.0 + 32767.0) * d_.gyro_rad_s_per_lsb;
+  const double tau = d_.gains.filter_time_constant_s;
+  angle_ = format("rad", 1.0, (pi + tau * rate_max + 0.01) * 1.01, "tilt");
+  if (angle_.frac > 32 || angle_.frac < 8) throw FixedPointError(fmt::format("tilt: format 2^-{} out of reach", angle_.frac));
+  // Most of the tilt budget goes to the filter and the controller; the
+  // polynomial gets a small share.
+  const atan_impl::AtanDesign a = atan_impl::design_atan(3e-6);
+  plan_.atan_coefficients_q18 = a.coefficients;
+  const atan_impl::AtanConstants k = atan_impl::make_constants(angle_.frac, a.coefficients);
+  // Octant reconstruction: the floor to the tilt format and the rounded pi/2, pi.
+  const double recon = angle_.lsb() + std::fabs(k.half_pi * angle_.lsb() - pi / 2) + std::fabs(k.pi * angle_.lsb() - pi) +
+                       std::fabs(std::ldexp(static_cast<double>(k.quarter_pi_q32), -32) - pi / 4);
+  plan_.atan_error_rad = a.poly_error + a.ratio_error + recon;
+  add_constant("kRecipSeedA", "int32_t", k.seed_a, "2^15 x 48/17: 1/x ~ 48/17 - 32/17 x on [1/2, 1), within 1/17");
+  add_constant("kRecipSeedB", "uint16_t", k.seed_b, "2^15 x 32/17");
+  add_constant("kTwoPow31", "uint32_t", 2147483648LL, "2^31");
+  add_constant("kQuarterPiQ32", "uint32_t", k.quarter_pi_q32, "0.785398163 rad, Q32");
+  add_constant("kOctantToTiltShift", "uint8_t", k.octant_shift, "Q32 -> tilt format");
+  for (size_t j = 0; j < a.coefficients.size(); ++j)
+    add_constant(fmt::format("kAtanC{}", j), "int16_t", a.coefficients[j],
+                 j == 0 ? std::string("Q has no constant term")
+                        : fmt::format("{:.9g}: coefficient of (2t)^{} in (atan(t) - t) / t, Q18",
+                                      std::ldexp(a.coefficients[j], -18), 2 * j));
+  add_constant("kHalfPi", "int32_t", k.half_pi, fmt::format("1.57079633 rad, Q{}", angle_.frac));
+  add_constant("kPi", "int32_t", k.pi, fmt::format("3.14159265 rad, Q{}", angle_.frac));
+  measured_ = symmetric(angle_, pi + angle_.lsb());
+  measured_.err = plan_.atan_error_rad;
+  record("accel_tilt", "tilt_estimate", "rad", measured_, ErrorKind::one_step);
 }
 
-// Least squares of t P(t^2) against atan(t) on Chebyshev nodes of [0, 1]:
-// close to the minimax polynomial, and the bound below is measured, not assumed.
-std::vector<double> fit_atan(int terms) {
-  const int nodes = 400;
-  std::vector<long double> ata(terms * terms, 0), atb(terms, 0);
-  for (int i = 0; i < nodes; ++i) {
-    const long double t = 0.5L + 0.5L * std::cos(static_cast<long double>(pi) * (i + 0.5L) / nodes);
-    std::vector<long double> row(terms);
-    long double p = t;
-    for (int k = 0; k < terms; ++k, p *= t * t) row[k] = p;
-    for (int a = 0; a < terms; ++a) {
-      atb[a] += row[a] * std::atan(t);
-      for (int b = 0; b < terms; ++b) ata[a * terms + b] += row[a] * row[b];
-    }
-  }
-  // Gaussian elimination with partial pivoting.
-  for (int col = 0; col < terms; ++col) {
-    int piv = col;
-    for (int r = col + 1; r < terms; ++r)
-      if (std::fabs(ata[r * terms + col]) > std::fabs(ata[piv * terms + col])) piv = r;
-    for (int k = 0; k < terms; ++k) std::swap(ata[col * terms + k], ata[piv * terms + k]);
-    std::swap(atb[col], atb[piv]);
-    for (int r = col + 1; r < terms; ++r) {
-      const long double f = ata[r * terms + col] / ata[col * terms + col];
-      for (int k = col; k < terms; ++k) ata[r * terms + k] -= f * ata[col * terms + k];
-      atb[r] -= f * atb[col];
-    }
-  }
-  std::vector<double> c(terms);
-  for (int r = terms - 1; r >= 0; --r) {
-    long double s = atb[r];
-    for (int k = r + 1; k < terms; ++k) s -= ata[r * terms + k] * c[k];
-    c[r] = static_cast<double>(s / ata[r * terms + r]);
-  }
-  return c;
-}
-
-// Every input the polynomial can see: exhaustive, so the bound is exact.
-double atan_poly_error(const std::vector<int32_t>& c) {
-  double worst = 0;
-  for (uint32_t t = 0; t <= 65536; ++t) {
-    const long double exact = std::atan(static_cast<long double>(t) / 65536.0L);
-    const long double got = static_cast<long double>(atan_poly(c, t)) / 16777216.0L;
-    worst = std::max(worst, static_cast<double>(std::fabs(got - exact)));
-  }
-  return worst;
-}
-
-void Analyser::design_atan(double budget_rad) {
-  // The ratio t = min/max is rounded to Q16 (|dt| <= 2^-17, atan' <= 1); the
-  // octant constants pi/2 and pi are rounded to Q24.
-  const int64_t half_pi = std::llround(std::ldexp(pi / 2, atan_q));
-  const int64_t full_pi = std::llround(std::ldexp(pi, atan_q));
-  const double octant_err = std::fabs(std::ldexp(static_cast<double>(half_pi), -atan_q) - pi / 2) +
-                            std::fabs(std::ldexp(static_cast<double>(full_pi), -atan_q) - pi);
-  // The tilt error feeds the angle gain: take the most accurate polynomial,
-  // or the shortest within 10 % of it (one multiply per term on the AVR).
-  (void)budget_rad;
-  std::vector<std::pair<std::vector<int32_t>, double>> fits;
-  double best = 1e9;
-  for (int terms = 3; terms <= 8; ++terms) {
-    std::vector<int32_t> cq;
-    for (double ck : fit_atan(terms)) cq.push_back(static_cast<int32_t>(std::llround(std::ldexp(ck, atan_q))));
-    const double err = std::ldexp(1.0, -17) + atan_poly_error(cq) + octant_err;
-    fits.emplace_back(cq, err);
-    best = std::min(best, err);
-  }
-  for (const auto& [cq, err] : fits)
-    if (err <= 1.1 * best) {
-      plan_.atan_coefficients_q24 = cq;
-      plan_.atan_error_rad = err;
-      break;
-    }
-  for (size_t k = 0; k < plan_.atan_coefficients_q24.size(); ++k)
-    add_constant(fmt::format("kAtanC{}", k), "int32_t", plan_.atan_coefficients_q24[k],
-                 fmt::format("{:.9g}: coefficient of t^{} in atan(t), Q24", std::ldexp(plan_.atan_coefficients_q24[k], -atan_q),
-                             2 * k + 1));
-  add_constant("kHalfPi", "int32_t", half_pi, "1.57079633 rad, Q24");
-  add_constant("kPi", "int32_t", full_pi, "3.14159265 rad, Q24");
-}
-
-// ---------------------------------------------------------------- blocks
+// ---------------------------------------------------------------- filters
 
 void Analyser::tilt_block() {
-  const double rate_max_lsb = 32768.0 + 32767.0;  // gyro minus bias, both within int16
+  const double lsb_g = d_.gyro_rad_s_per_lsb;
   const double alpha = d_.filter_alpha();
   const double b = 1.0 - alpha;
   const double k_rate = alpha * d_.period_s;  // rad per (rad/s)
-  // Invariant of the filter: |tilt| <= pi + tau * max rate (plus rounding).
-  const double rate_max = rate_max_lsb * d_.gyro_rad_s_per_lsb;
-  const double tilt_max = pi + k_rate * rate_max / b + 1e-3;
-  angle_ = format("rad", 1.0, tilt_max, "tilt");
-  gyro_.unit = d_.gyro_rad_s_per_lsb;
-  gyro_.unit_name = "gyro LSB";
-  gyro_.frac = 8;  // the bias is calibrated to 1/256 LSB; rate and filtered rate share it
-
-  Val measured_q24;
-  measured_q24.f = {32, atan_q, 1.0, "rad"};
-  measured_q24.lo = -pi - 1e-6;
-  measured_q24.hi = pi + 1e-6;
-  measured_q24.err = plan_.atan_error_rad;
-  Val measured = scale("AtanToTilt", measured_q24, 1.0, angle_, "rad per rad");
-  record("accel_tilt", "tilt_estimate", "rad", measured, ErrorKind::one_step);
-
-  Val rate;
-  rate.f = gyro_;
-  rate.hi = rate_max_lsb * 256 * gyro_.lsb();
-  rate.lo = -rate.hi;
-  record("gyro_rate", "tilt_estimate", "rad/s", rate, ErrorKind::exact);
-
-  // tilt' = tilt + scale(measured - tilt, kFilterBlend) + scale(rate, kRateToTilt)
-  Val diff;
-  diff.f = angle_;
-  diff.hi = measured.mag() + tilt_max;
-  diff.lo = -diff.hi;
-  const Gain gb = make_gain("FilterBlend", b, angle_, angle_, diff.raw_mag(), "(1 - alpha) per step");
-  const Gain gk = make_gain("RateToTilt", k_rate, gyro_, angle_, rate.raw_mag(), "rad per rad/s (alpha dt)");
-  const double rnd = 0.5 * angle_.lsb();
-  // Invariant with the quantised gains.
-  const double m_inv = measured.mag() + (gk.quantised * rate.mag() + 2 * rnd) / gb.quantised;
-  if (m_inv > tilt_max) throw FixedPointError("tilt: filter invariant exceeds its format");
-  const double per_step = gb.quantised * measured.err + std::fabs(gb.quantised - b) * (diff.mag() + 1e-3) +
-                          std::fabs(gk.quantised - k_rate) * rate.mag() + 2 * rnd;
-  tilt_error_steady_ = std::max(measured.err, per_step / gb.quantised);
-  tilt_.f = angle_;
-  tilt_.lo = -m_inv;
-  tilt_.hi = m_inv;
+  const Format ext{32, angle_.frac + tilt_extension_bits, 1.0, "rad"};
+  const double tilt_bound = pi + k_rate * 65535 * lsb_g / b + 0.01;
+  // step = shift(mul_hi(measured - tilt, kFilterBlend), s) + mul16_hi(gyro, kRateToTilt) - bias_to_tilt
+  const Val diff = symmetric(angle_, pi + tilt_bound + 2 * angle_.lsb());
+  const Val blend = product("FilterBlend", Mul::hi32, diff, b, ext, "(1 - alpha) per step");
+  const Val gyro = symmetric({16, 0, lsb_g, "gyro LSB"}, 32768 * lsb_g);
+  const Val gyro_share = product("RateToTilt", Mul::hi16, gyro, k_rate, ext, "rad per rad/s (alpha dt)");
+  // The gains the integers represent, and what they miss.
+  auto constant = [&](const std::string& n) {
+    for (const auto& c : plan_.constants)
+      if (c.name == n) return static_cast<double>(c.value);
+    throw std::out_of_range(n);
+  };
+  const double bq = constant("kFilterBlend") * ext.lsb() / (angle_.lsb() * std::ldexp(1.0, 32 + static_cast<int>(constant("kFilterBlendShift"))));
+  const double kq = constant("kRateToTilt") * ext.lsb() / (lsb_g * std::ldexp(1.0, 16 + static_cast<int>(constant("kRateToTiltShift"))));
+  const double blend_rnd = blend.err - std::fabs(bq - b) * diff.mag();  // the product's own rounding
+  // Per step: both products' floors, the bias share's floor (3, constant),
+  // and the low 8 bits of the tilt that the difference does not see.
+  const int gs = static_cast<int>(constant("kRateToTiltShift"));
+  const double bias_rnd = (gs > 0 ? 3.0 * std::ldexp(1.0, -gs) + 1 : 3.0 * std::ldexp(1.0, -gs)) * ext.lsb();
+  const double rnd_step = blend_rnd + gyro_share.err - std::fabs(kq - k_rate) * gyro.mag() + bias_rnd + bq * angle_.lsb();
+  const double bias_max = input_domain(d_).gyro_bias_q8_limit / 256.0 * lsb_g;
+  const double rate_max = 32768 * lsb_g + bias_max;
+  // Invariant with the quantised gains and the floors.
+  const double m_inv = pi + angle_.lsb() + (kq * rate_max + rnd_step) / bq;
+  if (m_inv > tilt_bound)
+    throw FixedPointError(fmt::format("tilt: filter invariant {:.6g} exceeds its bound {:.6g}", m_inv, tilt_bound));
+  const Val step = symmetric(ext, bq * (pi + m_inv + angle_.lsb()) + kq * rate_max + 4 * ext.lsb());
+  check_fits("tilt_step", step);
+  // Steady error: e' = (1 - bq) e + bq e_meas + |bq - b||diff| + |kq - k||rate| + rounding.
+  const double per_step = bq * measured_.err + std::fabs(bq - b) * (pi + m_inv + measured_.err) +
+                          std::fabs(kq - k_rate) * rate_max + rnd_step;
+  tilt_error_steady_ = std::max(measured_.err, per_step / bq) + angle_.lsb();  // + the dropped low bits
+  tilt_ = symmetric(angle_, m_inv);
   tilt_.err = tilt_error_steady_;
-  check_fits("tilt", tilt_);
   Signal& t = record("tilt", "tilt_estimate", "rad", tilt_, ErrorKind::free_running);
   t.is_state = t.is_output = true;
-
-  // Filtered rate for the D term: lowpass in gyro LSB, same format as the rate.
-  const double beta = d_.rate_lowpass_beta();
-  const Gain gr = make_gain("RateLowpass", beta, gyro_, gyro_, 2 * rate.raw_mag(), "beta per step");
-  const double rate_err = (std::fabs(gr.quantised - beta) * 2 * rate.mag() + 0.5 * gyro_.lsb()) / gr.quantised;
-  tilt_rate_ = rate;
-  tilt_rate_.err = rate_err;
-  Signal& r = record("tilt_rate", "tilt_estimate", "rad/s", tilt_rate_, ErrorKind::free_running);
-  r.is_state = true;
 
   // The calibrated bias is limited to the int16 range of the gyro.
   declare_site("GyroBias");
   add_constant("kMaxGyroBias", "int32_t", input_domain(d_).gyro_bias_q8_limit, "gyro LSB x 2^-8 (the int16 range)");
+  add_constant("kBiasToRateShift", "int8_t", 8 - rate_frac, "gyro LSB x 2^-8 -> the rate format");
+  add_constant("kRateScale", "int16_t", 1 << rate_frac, fmt::format("gyro LSB -> gyro LSB x 2^-{} (a product: no shift loop)", rate_frac));
 
   // Fall cut-off and re-arm thresholds, compared with |tilt|.
   limit_constant("FallCutoff", d_.fall_cutoff_rad, angle_, "rad: fall cut-off");
   limit_constant("RearmTilt", d_.rearm_tilt_rad, angle_, "rad: re-armed inside");
 }
 
+// y' = y + shift(mul_hi(x - y, k), s): a first-order low-pass whose floors
+// and gain rounding stay bounded (contracting, gain 1 at DC).
+Val Analyser::lowpass(const std::string& name, const Val& in, double beta, const std::string& what) {
+  Val out = in;
+  Val diff = symmetric(in.f, in.hi - in.lo + 16 * in.f.lsb());
+  if (diff.raw_mag() > two31 - 2) diff = symmetric(in.f, (in.hi - in.lo) * (1 + 1e-12));  // the exact difference
+  const Val p = product(name, Mul::hi32, diff, beta, in.f, what);
+  const double k = static_cast<double>(plan_.constants[plan_.constants.size() - 2].value);
+  const int s = static_cast<int>(plan_.constants.back().value);
+  const double bq = k / std::ldexp(1.0, 32 + s);
+  if (!(bq > 0 && bq <= 1)) throw FixedPointError(name + ": low-pass coefficient out of (0, 1]");
+  const double rnd = p.err - std::fabs(bq - beta) * diff.mag();
+  out.err = in.err + (std::fabs(bq - beta) * diff.mag() + rnd) / bq;
+  out.lo = in.lo - rnd / bq;  // the floors only ever lower it
+  out.hi = in.hi;
+  return out;
+}
+
+void Analyser::rate_block() {
+  const double lsb_g = d_.gyro_rad_s_per_lsb;
+  rate_ = {32, rate_frac, lsb_g, "gyro LSB"};
+  const double bias_max = input_domain(d_).gyro_bias_q8_limit / 256.0 * lsb_g;
+  // rate = gyro x 2^14 - bias_q8 x 2^6: exact, in exactly this range.
+  Val rate;
+  rate.f = rate_;
+  rate.lo = -(32768.0 * lsb_g + bias_max);
+  rate.hi = 32767.0 * lsb_g + bias_max;
+  record("gyro_rate", "tilt_estimate", "rad/s", rate, ErrorKind::exact);
+  tilt_rate_ = lowpass("RateLowpass", rate, d_.rate_lowpass_beta(), "beta per step");
+  Signal& r = record("tilt_rate", "tilt_estimate", "rad/s", tilt_rate_, ErrorKind::free_running);
+  r.is_state = true;
+}
+
 void Analyser::command_block() {
-  const double max_mm_s = d_.max_speed_m_s / d_.speed_command_m_s_per_unit;
-  const double max_dps = d_.max_turn_rate_rad_s / d_.turn_command_rad_s_per_unit;
-  speed_ = format("mm/s", d_.speed_command_m_s_per_unit, d_.max_speed_m_s * 1.01, "speed_command");
-  turn_ = format("deg/s", d_.turn_command_rad_s_per_unit, d_.max_turn_rate_rad_s * 1.01, "turn_command");
-  (void)max_mm_s;
-  (void)max_dps;
-  Val in_speed;
-  in_speed.f = {16, 0, d_.speed_command_m_s_per_unit, "mm/s"};
-  in_speed.lo = -32768 * in_speed.f.lsb();
-  in_speed.hi = 32767 * in_speed.f.lsb();
-  Val in_turn = in_speed;
-  in_turn.f = {16, 0, d_.turn_command_rad_s_per_unit, "deg/s"};
-  in_turn.lo = -32768 * in_turn.f.lsb();
-  in_turn.hi = 32767 * in_turn.f.lsb();
-  speed_command_ = clamp("MaxSpeedCommand", scale("SpeedCommandScale", in_speed, 1.0, speed_, "per mm/s"),
+  // Commands are held in the wheel format: the speed as the wheel rate that
+  // would carry it, the turn as the wheel-rate difference it needs.
+  const double r = d_.wheel_radius_m;
+  const Format speed_f{32, wheel_.frac, wheel_.unit * r, "count/step of wheel"};
+  const Format turn_f{32, wheel_.frac, wheel_.unit * r / d_.half_track_m, "count/step of wheel difference"};
+  // The link's int16 is first held to just past the limit (the second clamp
+  // below decides), so that the product fits the wheel format.
+  auto input_limit = [&](const std::string& name, double limit, double unit) {
+    const int64_t l = std::min<int64_t>(32767, static_cast<int64_t>(std::ceil(limit / unit)) + 1);
+    add_constant("k" + name, "int16_t", l, "link units: held here before scaling");
+    return symmetric({16, 0, unit, ""}, static_cast<double>(l) * unit);
+  };
+  Val in_speed = input_limit("SpeedCommandInputLimit", d_.max_speed_m_s, d_.speed_command_m_s_per_unit);
+  in_speed.f.unit_name = "mm/s";
+  Val in_turn = input_limit("TurnCommandInputLimit", d_.max_turn_rate_rad_s, d_.turn_command_rad_s_per_unit);
+  in_turn.f.unit_name = "deg/s";
+  speed_command_ = clamp("MaxSpeedCommand", product("SpeedCommandScale", Mul::hi16, in_speed, 1.0, speed_f, "per mm/s"),
                          d_.max_speed_m_s, "m/s");
-  turn_command_ = clamp("MaxTurnCommand", scale("TurnCommandScale", in_turn, 1.0, turn_, "per deg/s"),
+  turn_command_ = clamp("MaxTurnCommand", product("TurnCommandScale", Mul::hi16, in_turn, 1.0, turn_f, "per deg/s"),
                         d_.max_turn_rate_rad_s, "rad/s");
-  check_fits("speed_command", speed_command_);
-  check_fits("turn_command", turn_command_);
   record("speed_command", "command", "m/s", speed_command_, ErrorKind::one_step, true).is_state = true;
   record("turn_command", "command", "rad/s", turn_command_, ErrorKind::one_step, true).is_state = true;
   add_constant("kLinkTimeoutSteps", "uint16_t", d_.link_timeout_steps,
@@ -405,20 +417,13 @@ void Analyser::command_block() {
 void Analyser::encoder_block() {
   if (!plan_.dc_motor) return;
   const InputDomain dom = input_domain(d_);
+  if (dom.encoder_delta_limit > 32767) throw FixedPointError("encoder delta: more than 32767 counts per step");
   declare_site("EncoderDelta");
   add_constant("kMaxEncoderDelta", "int32_t", dom.encoder_delta_limit, "counts per control step (4 x no-load speed)");
-  Val delta;
-  delta.f = {32, 0, 1.0 / (d_.counts_per_rad * d_.period_s), "count/step"};
-  delta.hi = dom.encoder_delta_limit * delta.f.lsb();
-  delta.lo = -delta.hi;
-  Val in = scale("EncoderToWheel", delta, 1.0, wheel_, "per count/step");
-  const double beta = d_.wheel_speed_lowpass_beta();
-  const Gain g = make_gain("WheelLowpass", beta, wheel_, wheel_, 2 * in.raw_mag() + 2, "beta per step");
-  const double err = (g.quantised * in.err + std::fabs(g.quantised - beta) * 2 * (in.mag() + in.err) + 0.5 * wheel_.lsb()) /
-                     g.quantised;
-  wheel_left_ = in;
-  wheel_left_.err = err;
-  check_fits("wheel_speed_left", wheel_left_);
+  const Val delta = symmetric({16, 0, 1.0 / (d_.counts_per_rad * d_.period_s), "count/step"},
+                              dom.encoder_delta_limit / (d_.counts_per_rad * d_.period_s));
+  const Val in = product("EncoderToWheel", Mul::hi16, delta, 1.0, wheel_, "per count/step");
+  wheel_left_ = lowpass("WheelLowpass", in, d_.wheel_speed_lowpass_beta(), "beta per step");
   wheel_right_ = wheel_left_;
   record("wheel_speed_left", "encoder_speed", "rad/s", wheel_left_, ErrorKind::free_running).is_state = true;
   record("wheel_speed_right", "encoder_speed", "rad/s", wheel_right_, ErrorKind::free_running).is_state = true;
@@ -428,113 +433,133 @@ void Analyser::control_blocks() {
   const double dt = d_.period_s;
   const auto& g = d_.gains;
   const double w_max = d_.max_wheel_speed_rad_s;
-  // Speed PI: error in the speed format (int64), integrator in the set-point format.
-  Val wheel_state;
-  wheel_state.f = wheel_;
-  wheel_state.hi = w_max;
-  wheel_state.lo = -w_max;
-  Val ground_wheel = plan_.dc_motor ? scale("WheelToGround", add(wheel_left_, wheel_right_, +1), 0.5 * d_.wheel_radius_m,
-                                            speed_, "m/s per rad/s (half the sum)")
-                                    : scale("WheelToGround", wheel_state, d_.wheel_radius_m, speed_, "m/s per rad/s");
-  Val ground_tilt = scale("TiltRateToGround", tilt_rate_, d_.wheel_radius_m, speed_, "m/s per rad/s");
-  Val speed_error = add(add(speed_command_, ground_wheel, -1), ground_tilt, -1);
-  record("speed_error", "speed_loop", "m/s", speed_error, ErrorKind::one_step);
+  const double r = d_.wheel_radius_m;
+  // Speed PI in wheel units: error = command/r - wheel rate - tilt rate (rad/s).
+  Val wheel;
+  if (plan_.dc_motor) {
+    wheel = add(wheel_left_, wheel_right_, +1);
+    wheel.lo *= 0.5;
+    wheel.hi *= 0.5;
+    wheel.err = 0.5 * wheel.err + wheel_.lsb();  // the two floors of >> 1
+  } else {
+    wheel = symmetric(wheel_, w_max);  // the set-point of the last step: a common state
+  }
+  const Val tilt_w = product("TiltRateToWheel", Mul::hi32, tilt_rate_, 1.0, wheel_, "rad/s per rad/s");
+  Val cmd = speed_command_;
+  cmd.f = wheel_;
+  cmd.lo /= r;
+  cmd.hi /= r;
+  cmd.err /= r;
+  Val speed_error = add(add(cmd, wheel, -1), tilt_w, -1);
+  Val speed_error_si = speed_error;
+  speed_error_si.lo *= r;
+  speed_error_si.hi *= r;
+  speed_error_si.err *= r;
+  speed_error_si.f.unit *= r;
+  record("speed_error", "speed_loop", "m/s", speed_error_si, ErrorKind::one_step);
   const double sp_limit = d_.tilt_setpoint_limit_rad;
-  setpoint_ = format("rad", 1.0, sp_limit * 1.01, "tilt_setpoint");
-  Val integ;
-  integ.f = setpoint_;
-  integ.hi = sp_limit;
-  integ.lo = -sp_limit;
-  Val integ_new =
-      clamp("TiltSetpointLimit", add(integ, scale("SpeedKi", speed_error, g.speed_ki * dt, setpoint_, "rad per m/s (ki dt)"), +1),
-            sp_limit, "rad");
+  // The set-point format holds the P term before its clamp, at the largest gain.
+  const double kp_term = g.speed_kp * r * max_gain_percent / 100.0 * speed_error.mag();
+  setpoint_ = format("rad", 1.0, (sp_limit + kp_term) * 1.01, "tilt_setpoint");
+  const Val integ = symmetric(setpoint_, sp_limit);
+  const Val integ_new = clamp(
+      "TiltSetpointLimit",
+      sum("speed_integral_sum", integ,
+          product("SpeedKi", Mul::hi32, speed_error, g.speed_ki * dt * r, setpoint_, "rad per wheel rad/s (ki dt r)", "speed_ki"),
+          +1),
+      sp_limit, "rad");
   record("speed_integral", "speed_loop", "rad", integ_new, ErrorKind::one_step, true).is_state = true;
-  Val sp_sum = add(scale("SpeedKp", speed_error, g.speed_kp, setpoint_, "rad per m/s"), integ_new, +1);
-  Val sp = sp_sum;
-  {
-    const double lq = std::llround(sp_limit / setpoint_.lsb()) * setpoint_.lsb();
-    sp.lo = std::clamp(sp_sum.lo, -lq, lq);
-    sp.hi = std::clamp(sp_sum.hi, -lq, lq);
-    sp.err = sp_sum.err + std::fabs(lq - sp_limit);
-    declare_site("TiltSetpoint");
-  }
-  Signal& sps = record("tilt_setpoint", "speed_loop", "rad", sp, ErrorKind::one_step, true);
-  sps.is_output = true;
+  const Val sp_sum =
+      sum("tilt_setpoint_sum", product("SpeedKp", Mul::hi32, speed_error, g.speed_kp * r, setpoint_, "rad per wheel rad/s (kp r)", "speed_kp"), integ_new, +1);
+  const Val sp = clamp("TiltSetpoint", sp_sum, sp_limit, "rad", false);
+  record("tilt_setpoint", "speed_loop", "rad", sp, ErrorKind::one_step, true).is_output = true;
 
-  // Angle PID in the wheel format (counts per control step).
-  Val tilt_error = add(tilt_, scale("SetpointToTilt", sp, 1.0, angle_, "rad per rad"), -1);
+  // Angle PID in the wheel format; it runs only while armed, |tilt| <= cut-off.
+  const int sp_shift = setpoint_.frac - angle_.frac;
+  add_constant("kSetpointToTiltShift", "int8_t", sp_shift, "tilt set-point -> tilt format");
+  Val sp_t = sp;
+  sp_t.f = angle_;
+  sp_t.err = sp.err + (sp_shift > 0 ? angle_.lsb() : 0.0);
+  sp_t.lo -= angle_.lsb();
+  sp_t.hi += angle_.lsb();
+  Val armed_tilt = tilt_;
+  armed_tilt.lo = -(std::llround(d_.fall_cutoff_rad / angle_.lsb()) * angle_.lsb());
+  armed_tilt.hi = -armed_tilt.lo;
+  const Val tilt_error = add(armed_tilt, sp_t, -1);
   record("tilt_error", "angle_loop", "rad", tilt_error, ErrorKind::one_step);
-  Val aint;
-  aint.f = wheel_;
-  aint.hi = w_max;
-  aint.lo = -w_max;
-  Val aint_new = clamp("MaxWheelSpeed",
-                       add(aint, scale("AngleKi", tilt_error, g.angle_ki * dt, wheel_, "rad/s per rad (ki dt)"), +1),
-                       w_max, "rad/s");
+  const Val aint = symmetric(wheel_, w_max);
+  const Val aint_new =
+      clamp("MaxWheelSpeed",
+            sum("angle_integral_sum", aint,
+                product("AngleKi", Mul::hi32, tilt_error, g.angle_ki * dt, wheel_, "rad/s per rad (ki dt)", "angle_ki"), +1),
+            w_max, "rad/s");
   record("angle_integral", "angle_loop", "rad/s", aint_new, ErrorKind::one_step, true).is_state = true;
-  Val target_sum = add(add(scale("AngleKp", tilt_error, g.angle_kp, wheel_, "rad/s per rad"), aint_new, +1),
-                       scale("AngleKd", tilt_rate_, g.angle_kd, wheel_, "rad/s per rad/s"), +1);
-  Val target = target_sum;
-  {
-    const double lq = std::llround(w_max / wheel_.lsb()) * wheel_.lsb();
-    target.lo = std::clamp(target_sum.lo, -lq, lq);
-    target.hi = std::clamp(target_sum.hi, -lq, lq);
-    target.err = target_sum.err + std::fabs(lq - w_max);
-    declare_site("WheelTarget");
-  }
+  const Val target_sum = sum(
+      "wheel_target_sum",
+      sum("wheel_target_pi_sum", product("AngleKp", Mul::hi32, tilt_error, g.angle_kp, wheel_, "rad/s per rad", "angle_kp"),
+          aint_new, +1),
+      product("AngleKd", Mul::hi32, tilt_rate_, g.angle_kd, wheel_, "rad/s per rad/s", "angle_kd"), +1);
+  const Val target = clamp("WheelTarget", target_sum, w_max, "rad/s", false);
   record("wheel_target", "angle_loop", "rad/s", target, ErrorKind::one_step, true);
   // Slew: median(prev - m, target, prev + m), 1-Lipschitz in each argument
   // (max norm); the previous set-point is a common state.
   const double step_max = d_.max_wheel_accel_rad_s2 * dt;
   const double step_q = limit_constant("MaxWheelStep", step_max, wheel_, "rad/s per step (max wheel acceleration x dt)");
   declare_site("WheelSlew");
-  Val wheel = target;
-  wheel.err = std::max(target.err, std::fabs(step_q - step_max));
-  check_fits("wheel_speed", wheel);
-  record("wheel_speed", "angle_loop", "rad/s", wheel, ErrorKind::one_step, true).is_state = true;
+  Val wheel_speed = target;
+  wheel_speed.err = std::max(target.err, std::fabs(step_q - step_max));
+  record("wheel_speed", "angle_loop", "rad/s", wheel_speed, ErrorKind::one_step, true).is_state = true;
 
-  // Steering split.
-  Val turn = scale("TurnToWheel", turn_command_, d_.half_track_m / d_.wheel_radius_m, wheel_, "rad/s wheel per rad/s yaw");
-  Val left = add(wheel, turn, -1);
-  Val right = add(wheel, turn, +1);
+  // Steering: the turn is held as the wheel-rate difference.
+  Val turn = turn_command_;
+  turn.f = wheel_;
+  const double turn_gain = d_.half_track_m / r;
+  turn.lo *= turn_gain;
+  turn.hi *= turn_gain;
+  turn.err *= turn_gain;
+  const Val left = add(wheel_speed, turn, -1);
+  const Val right = add(wheel_speed, turn, +1);
   record("wheel_setpoint_left", "steering", "rad/s", left, ErrorKind::one_step);
   record("wheel_setpoint_right", "steering", "rad/s", right, ErrorKind::one_step);
 
   if (!plan_.dc_motor) {
-    Val rate_l = scale("WheelToStepRate", left, d_.counts_per_rad, step_rate_, "Hz per rad/s (microsteps per radian)");
-    Val rate_r = rate_l;
-    rate_r.err = std::max(rate_r.err, 0.0);
-    check_fits("step_rate_left", rate_l);
+    // counts per step x control rate = Hz, exactly.
+    const double rate_hz = 1.0 / dt;
+    if (std::fabs(rate_hz - std::round(rate_hz)) > 1e-9 || rate_hz > 32767)
+      throw FixedPointError("step_rate: the control rate must be a whole number of Hz");
+    add_constant("kWheelToStepRate", "int16_t", std::lround(rate_hz), "Hz per count/step: the control rate");
+    add_constant("kWheelToStepRateShift", "int8_t", wheel_.frac - step_rate_.frac, "wheel format -> 2^-16 count/step");
+    Val rate_l = left;
+    rate_l.f = step_rate_;
+    for (double* v : {&rate_l.lo, &rate_l.hi, &rate_l.err}) *v *= d_.counts_per_rad;
+    if (wheel_.frac > step_rate_.frac) {
+      const double floor_hz = rate_hz * step_rate_.lsb();  // the shift's floor, times the rate
+      rate_l.err += floor_hz;
+      rate_l.lo -= floor_hz;
+    }
     record("step_rate_left", "outputs", "Hz", rate_l, ErrorKind::one_step).is_output = true;
-    record("step_rate_right", "outputs", "Hz", rate_r, ErrorKind::one_step).is_output = true;
+    record("step_rate_right", "outputs", "Hz", rate_l, ErrorKind::one_step).is_output = true;
     plan_.budgets.push_back({"step_rate_left", rate_l.err, spec_.fixed_point.step_rate_error_budget_hz, "Hz"});
-    plan_.budgets.push_back({"step_rate_right", rate_r.err, spec_.fixed_point.step_rate_error_budget_hz, "Hz"});
+    plan_.budgets.push_back({"step_rate_right", rate_l.err, spec_.fixed_point.step_rate_error_budget_hz, "Hz"});
     return;
   }
   // Motor-speed PID per wheel; the error and last error in the wheel format.
-  Val merr = add(left, wheel_left_, -1);
-  check_fits("motor_error_left", merr);
+  const Val merr = add(left, wheel_left_, -1);
   record("motor_error_left", "motor_pid", "rad/s", merr, ErrorKind::one_step).is_state = true;
   record("motor_error_right", "motor_pid", "rad/s", merr, ErrorKind::one_step).is_state = true;
-  Val mint;
-  mint.f = duty_;
-  mint.hi = 1;
-  mint.lo = -1;
-  Val mint_new = clamp("FullDuty", add(mint, scale("MotorKi", merr, g.motor_ki * dt, duty_, "duty per rad/s (ki dt)"), +1),
-                       1.0, "duty");
+  const Val mint = symmetric(duty_, 1.0);
+  const Val mint_new = clamp(
+      "FullDuty", sum("motor_integral_sum", mint, product("MotorKi", Mul::hi32, merr, g.motor_ki * dt, duty_, "duty per rad/s (ki dt)"), +1), 1.0,
+      "duty");
   record("motor_integral_left", "motor_pid", "1", mint_new, ErrorKind::one_step, true).is_state = true;
   record("motor_integral_right", "motor_pid", "1", mint_new, ErrorKind::one_step, true).is_state = true;
-  Val last;
-  last.f = wheel_;
-  last.hi = merr.mag();
-  last.lo = -last.hi;
-  Val deriv = add(merr, last, -1);
-  Val duty_sum = add(add(scale("MotorKp", merr, g.motor_kp, duty_, "duty per rad/s"), mint_new, +1),
-                     scale("MotorKd", deriv, g.motor_kd / dt, duty_, "duty per rad/s change per step (kd / dt)"), +1);
-  Val duty = duty_sum;
-  duty.lo = std::max(duty.lo, -1.0);
-  duty.hi = std::min(duty.hi, 1.0);
-  declare_site("Duty");
+  Val last = symmetric(wheel_, merr.mag());
+  const Val deriv = add(merr, last, -1);
+  check_fits("motor_error_change", deriv);
+  const Val duty_sum =
+      sum("duty_sum", sum("duty_pi_sum", product("MotorKp", Mul::hi32, merr, g.motor_kp, duty_, "duty per rad/s"), mint_new, +1),
+          product("MotorKd", Mul::hi32, deriv, g.motor_kd / dt, duty_, "duty per rad/s change per step (kd / dt)"), +1);
+  const Val duty = clamp("Duty", duty_sum, 1.0, "duty", false);
   record("duty_left", "motor_pid", "1", duty, ErrorKind::one_step, true).is_output = true;
   record("duty_right", "motor_pid", "1", duty, ErrorKind::one_step, true).is_output = true;
   plan_.budgets.push_back({"duty_left", duty.err, spec_.fixed_point.duty_error_budget_fraction, "1"});
@@ -542,22 +567,39 @@ void Analyser::control_blocks() {
 }
 
 FixedPointPlan Analyser::run() {
-  design_atan(spec_.fixed_point.tilt_error_budget_rad);
-  // Wheel group: set-points, integrator, measured and error speeds, in counts per step.
+  const double unit = 1.0 / (d_.counts_per_rad * d_.period_s);  // rad/s per count/step
   const double w_max = d_.max_wheel_speed_rad_s;
   const double turn_max = d_.max_turn_rate_rad_s * d_.half_track_m / d_.wheel_radius_m;
-  double wheel_range = w_max + turn_max;
+  // The angle PID's sum before its clamp, at the largest settable gains:
+  // P on the armed tilt error, the clamped integral, D on the full gyro range.
+  const double gmax = max_gain_percent / 100.0;
+  const double tilt_error_max = d_.fall_cutoff_rad + d_.tilt_setpoint_limit_rad + 0.01;
+  const double gyro_max = 65536 * d_.gyro_rad_s_per_lsb;
+  const double angle_sum_max =
+      gmax * (std::fabs(d_.gains.angle_kp) * tilt_error_max + std::fabs(d_.gains.angle_kd) * gyro_max) + w_max;
   if (plan_.dc_motor) {
-    const double delta_rad_s = input_domain(d_).encoder_delta_limit / (d_.counts_per_rad * d_.period_s);
-    wheel_range = w_max + turn_max + delta_rad_s;
+    const double delta_rad_s = input_domain(d_).encoder_delta_limit * unit;
+    const double cmd = d_.max_speed_m_s / d_.wheel_radius_m;
+    // The motor PID's error change spans four times the wheel range.
+    wheel_ = format("count/step", unit, std::max(4 * (w_max + turn_max + delta_rad_s + cmd), angle_sum_max) * 1.01,
+                    "wheel_speed");
+    duty_ = format("full duty", 1.0, 1.01, "duty");
+  } else {
+    // The speed loop's error spans command, wheel and tilt rates.
+    const double rate_max = 65535 * d_.gyro_rad_s_per_lsb;
+    wheel_ = format("count/step", unit,
+                    std::max(w_max + turn_max + rate_max + d_.max_speed_m_s / d_.wheel_radius_m, angle_sum_max) * 1.01,
+                    "wheel_speed");
+    step_rate_ = {32, 16, 1.0, "Hz"};
+    if (wheel_.frac < 16) throw FixedPointError("wheel_speed: format coarser than the step rate's");
   }
-  wheel_ = format("count/step", 1.0 / (d_.counts_per_rad * d_.period_s), wheel_range * 1.01, "wheel_speed");
-  duty_ = format("full duty", 1.0, 1.01, "duty");
-  step_rate_ = format("Hz", 1.0, (w_max + turn_max) * d_.counts_per_rad * 1.01, "step_rate");
+  atan_block();
   tilt_block();
+  rate_block();
   command_block();
   encoder_block();
   control_blocks();
+  add_constant("kMaxGainPercent", "uint8_t", max_gain_percent, "run-time gains: 0 .. this percent of the default");
   add_constant("kSaturationSites", "uint8_t", static_cast<int64_t>(plan_.saturation_sites.size()), "declared saturation sites");
   // Formats the firmware needs to read outputs.
   add_constant("kTiltFractionBits", "uint8_t", angle_.frac, "tilt: rad x 2^-frac");
@@ -572,46 +614,32 @@ FixedPointPlan Analyser::run() {
 
 }  // namespace
 
+// The run-time gains get the widest settable range (at most twice the
+// defaults) whose bounds all meet the budgets.
 FixedPointPlan analyse(const RobotSpec& spec, const ControllerDesign& design) {
-  // Byte-aligned formats first (cheap shifts on the AVR); all fraction bits
-  // the ranges allow when those miss a budget.
   std::string first_failure;
-  for (bool aligned : {true, false}) {
+  for (int percent : {200, 175, 150, 140, 130, 120, 110, 100}) {
     FixedPointPlan plan;
-    std::string failure;
     try {
-      plan = Analyser(spec, design, aligned).run();
-    } catch (const FixedPointError& e) {
+      plan = Analyser(spec, design, percent).run();
+    } catch (const std::runtime_error& e) {
       if (first_failure.empty()) first_failure = e.what();
       continue;
     }
+    std::string failure;
     for (const Budget& b : plan.budgets)
       if (b.budget > 0 && b.bound > b.budget && failure.empty())
         failure = fmt::format("{}: error bound {:.3g} {} exceeds the budget {:.3g} {}", b.signal, b.bound, b.si_unit,
                               b.budget, b.si_unit);
     if (failure.empty()) return plan;
-    if (first_failure.empty()) first_failure = failure;
+    if (first_failure.empty()) first_failure = failure + fmt::format(" (gains up to {} %)", percent);
   }
-  throw FixedPointError(first_failure + " (also with unaligned formats)");
+  throw FixedPointError(first_failure + "; also with the gains fixed at their defaults");
 }
 
 int32_t fixed_accel_tilt(const FixedPointPlan& plan, int16_t accel_x, int16_t accel_z) {
-  const int32_t y = -static_cast<int32_t>(accel_x), x = accel_z;
-  const uint32_t ay = static_cast<uint32_t>(y < 0 ? -y : y), ax = static_cast<uint32_t>(x < 0 ? -x : x);
-  if (ay == 0 && ax == 0) return 0;
-  const bool swap = ay > ax;
-  const uint32_t num = swap ? ax : ay, den = swap ? ay : ax;
-  const uint32_t t = ((num << 16) + (den >> 1)) / den;
-  int32_t angle = atan_poly(plan.atan_coefficients_q24, t);
-  auto constant = [&](const std::string& name) {
-    for (const auto& c : plan.constants)
-      if (c.name == name) return c.value;
-    throw std::out_of_range(name);
-  };
-  if (swap) angle = static_cast<int32_t>(constant("kHalfPi")) - angle;
-  if (x < 0) angle = static_cast<int32_t>(constant("kPi")) - angle;
-  if (accel_x >= 0) angle = -angle;
-  return static_cast<int32_t>(round_shift(int64_t{angle} * constant("kAtanToTilt"), static_cast<int>(constant("kAtanToTiltShift"))));
+  return atan_impl::accel_tilt(atan_impl::make_constants(plan.signal("tilt").format.frac, plan.atan_coefficients_q18),
+                               accel_x, accel_z);
 }
 
 }  // namespace upright::fixedpoint

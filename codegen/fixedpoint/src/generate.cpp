@@ -71,6 +71,7 @@ data list_of(const std::vector<T>& items, F fill) {
 
 data template_data(const RobotSpec& spec, const Generation& g, const GenerationInfo& info) {
   const FixedPointPlan& plan = g.plan;
+  auto plan_max = [&plan](const RuntimeGain&) { return plan.max_gain_percent / 100.0; };
   data d;
   d.set("tool_version", info.tool_version);
   d.set("robot", spec.name);
@@ -96,12 +97,25 @@ data template_data(const RobotSpec& spec, const Generation& g, const GenerationI
           item.set("comment", c.comment);
           return item;
         }));
-  const size_t n = plan.atan_coefficients_q24.size();
+  const size_t n = plan.atan_coefficients_q18.size();
   d.set("atan_last", fmt::format("kAtanC{}", n - 1));
   data horner{data::type::list};
   for (size_t k = n - 1; k-- > 0;) horner.push_back(data("name", fmt::format("kAtanC{}", k)));
   d.set("atan_horner", horner);
-  d.set("atan_terms", std::to_string(n));
+  d.set("atan_terms", std::to_string(n - 1));
+  d.set("max_gain_percent", std::to_string(plan.max_gain_percent));
+  d.set("runtime_gains", list_of(plan.runtime_gains, [&](const RuntimeGain& g) {
+          data item;
+          item.set("name", g.name);
+          item.set("field", g.field);
+          item.set("default", num(g.default_value));
+          item.set("unit", json_string(g.unit));
+          item.set("k", std::to_string(g.default_k));
+          item.set("shift", std::to_string(g.shift));
+          item.set("si_per_k", num(g.si_per_k));
+          item.set("max", num(g.default_value * plan_max(g)));
+          return item;
+        }));
   d.set("atan_error", num(plan.atan_error_rad));
   for (const Signal& s : plan.signals) d.set(s.name + "_doc", signal_doc(s));
   d.set("signals", list_of(plan.signals, [](const Signal& s) {

@@ -206,15 +206,19 @@ SilOpenLoopReport run_sil_open_loop(const FixedPointPlan& plan, const Controller
       const double a = std::fabs(ref.tilt_rad);
       if (std::fabs(a - design.fall_cutoff_rad) <= guard || std::fabs(a - design.rearm_tilt_rad) <= guard) {
         ++report.ambiguous_decisions;
-        // The two may have decided differently; restart the free-running
-        // encoder filters from the generated values (an error of zero).
+        // The two may have decided differently; the free-running reference
+        // takes the generated decision and restarts its encoder filters from
+        // the generated values (an error of zero). Its armed flag must follow
+        // too: left behind, it would skip (or repeat) the filter reset of a
+        // later, clear-cut disarm, and the filters would part for good.
         ControllerState f2 = free_running.state();
+        f2.armed = gs.armed;
         f2.wheel_speed_left_rad_s = gs.wheel_speed_left_rad_s;
         f2.wheel_speed_right_rad_s = gs.wheel_speed_right_rad_s;
         free_running.set_state(f2);
         continue;
       }
-      if (gen.motors_enabled != ref.motors_enabled) {
+      if (gen.motors_enabled != ref.motors_enabled || free_running.state().armed != gs.armed) {
         ++report.enable_mismatches;
         continue;
       }

@@ -197,6 +197,8 @@ LoopPlant make_loop_plant(const RobotSpec& spec, const std::string& corner_name)
     p.torque = -(k * k / m.winding_resistance_ohm) * p.wheel_rate;  // plus the duty term, added per step
     p.peak_torque_N_m = k * spec.actuator.dc_driver.supply_V / m.winding_resistance_ohm;
   }
+  const auto& bias = spec.imu.accel_bias_m_s2;
+  p.accel_tilt_bias_rad = std::atan2(-bias[0], standard_gravity_m_s2 + bias[2]);
   // A push changes only velocities over one period: map the full state to the reduced one.
   const Eigen::VectorXd full = push_response(spec, lm, p.period_s);
   p.push_response = Eigen::VectorXd::Zero(na);
@@ -312,29 +314,40 @@ Response ClosedLoop::simulate(const Scenario& sc) const {
   Eigen::VectorXd X = Eigen::VectorXd::Zero(n), next(n);
   X.head(nx_) += plant_.tilt.transpose() * sc.initial_tilt_rad;
   X[nx_ - 3] = -standard_gravity_m_s2 * sc.initial_tilt_rad;  // accel_x after its DLPF
-  X[nx_ + z_tilt] = sc.initial_tilt_rad;
+  // From boot the filter reads the accelerometer's bias as tilt; a scenario
+  // that starts balanced starts trimmed, and by superposition (the loop is
+  // linear) the trim drops out.
+  const double bias = sc.starts_balanced() ? 0.0 : plant_.accel_tilt_bias_rad;
+  X[nx_ + z_tilt] = sc.initial_tilt_rad + bias;
   const double r = sc.speed_step_m_s;
+  const Eigen::VectorXd drive = B_ref_ * r + B_noise_.col(0) * bias;  // constant inputs
   Eigen::VectorXd push = Eigen::VectorXd::Zero(n);
   push.head(nx_) = plant_.push_response * (sc.push_N_s / push_steps);
-  Response out;
-  for (auto* v : {&out.time_s, &out.tilt_rad, &out.ground_speed_m_s, &out.wheel_command_rad_s,
-                  &out.tilt_setpoint_rad, &out.torque_N_m})
-    v->resize(steps);
-  Eigen::VectorXd y(outputs_.rows());
+  // The state history first, the signals from it in one product after.
+  Eigen::MatrixXd history(n, steps);
   for (int k = 0; k < steps; ++k) {
     if (push_step >= 0 && k >= push_step && k < push_step + push_steps) X += push;
-    y.noalias() = outputs_ * X;
-    out.time_s[k] = k * T;
-    out.tilt_rad[k] = y[0];
-    out.ground_speed_m_s[k] = y[1];
-    out.wheel_command_rad_s[k] = y[2];
-    out.tilt_setpoint_rad[k] = y[3] + setpoint_[nz_ + 3] * r;
-    out.torque_N_m[k] = y[4];
+    history.col(k) = X;
     next.noalias() = A_ * X;
-    next += B_ref_ * r;
+    next += drive;
     apply_limits(X, next);
     X.swap(next);
   }
+  const Eigen::MatrixXd y = outputs_ * history;
+  const double setpoint_offset = setpoint_[nz_ + 3] * r + setpoint_[nz_] * bias;
+  Response out;
+  out.time_s.resize(steps);
+  for (int k = 0; k < steps; ++k) out.time_s[k] = k * T;
+  auto row = [&y, steps](int i, double offset) {
+    std::vector<double> v(steps);
+    for (int k = 0; k < steps; ++k) v[k] = y(i, k) + offset;
+    return v;
+  };
+  out.tilt_rad = row(0, 0);
+  out.ground_speed_m_s = row(1, 0);
+  out.wheel_command_rad_s = row(2, 0);
+  out.tilt_setpoint_rad = row(3, setpoint_offset);
+  out.torque_N_m = row(4, 0);
   return out;
 }
 

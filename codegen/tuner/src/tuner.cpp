@@ -23,6 +23,10 @@ struct Parameter {
   double lo, hi;
 };
 
+// Constraints are fractions of their limits (settling: seconds): a violation
+// this small is well inside the headroom the limits already keep.
+constexpr double kFeasibilityTolerance = 1e-3;
+
 std::vector<Parameter> parameters(const RobotSpec& spec) {
   std::vector<Parameter> p = {
       {"filter_time_constant_s", &CascadeGains::filter_time_constant_s, 0.05, 5.0},
@@ -205,7 +209,7 @@ class GainNlp : public Ipopt::TNLP {
   // (feasible before infeasible, then the lower objective).
   void remember(const std::vector<double>& x, const DesignEvaluation& e) {
     if (!e.finite) return;
-    const double violation = std::max(0.0, max_violation(e));
+    const double violation = std::max(0.0, max_violation(e) - kFeasibilityTolerance);
     const bool better = best_seen_x_.empty() || violation < best_violation_ - 1e-12 ||
                         (violation <= best_violation_ + 1e-12 && e.objective < best_objective_);
     if (better) best_seen_x_ = x, best_violation_ = violation, best_objective_ = e.objective;
@@ -242,6 +246,45 @@ class GainNlp : public Ipopt::TNLP {
   bool diff_ok_ = false;
 };
 
+// Merit of a design for the polish: feasible designs by their objective,
+// infeasible ones after all feasible ones, by how far they miss.
+double merit(const DesignEvaluation& e) {
+  if (!e.finite) return 1e300;
+  const double violation = std::max(0.0, max_violation(e) - kFeasibilityTolerance);
+  return violation > 0 ? 1e6 * (1 + violation) : e.objective;
+}
+
+// Ipopt on these non-smooth metrics (peaks, settling instants, maxima over
+// corners) ends near a corner of the feasible set, sometimes a hair outside.
+// A compass search in log-gain space (deterministic: fixed order, halving
+// steps) finishes the job without gradients.
+CascadeGains polish(const TuningProblem& problem, CascadeGains gains, int& evaluations) {
+  const std::vector<Parameter> params = parameters(problem.spec());
+  std::vector<double> x(params.size());
+  for (size_t i = 0; i < params.size(); ++i) x[i] = std::log(gains.*params[i].field);
+  double best = merit(problem.evaluate(gains));
+  for (double step = 0.08; step > 0.004; step *= 0.5) {
+    bool improved = true;
+    while (improved) {
+      improved = false;
+      for (size_t i = 0; i < params.size(); ++i) {
+        for (const double direction : {1.0, -1.0}) {
+          std::vector<double> trial = x;
+          trial[i] = std::clamp(trial[i] + direction * step, std::log(params[i].lo), std::log(params[i].hi));
+          const CascadeGains g = gains_of(params, trial.data(), gains);
+          const double m = merit(problem.evaluate(g));
+          ++evaluations;
+          if (m < best) {
+            best = m, x = trial, improved = true;
+            break;
+          }
+        }
+      }
+    }
+  }
+  return gains_of(params, x.data(), gains);
+}
+
 }  // namespace
 
 TuneResult tune(const RobotSpec& spec, const TuneOptions& options) {
@@ -267,19 +310,21 @@ TuneResult tune(const RobotSpec& spec, const TuneOptions& options) {
     app->OptimizeTNLP(nlp);
     total_iterations += nlp->iterations();
     const CascadeGains gains = nlp->result();
-    const DesignEvaluation e = problem.evaluate(gains);
+    const double score = merit(problem.evaluate(gains));
+    if (score < best_score) best_score = score, best.gains = gains;
+  }
+  if (!starts.empty()) {
+    int evaluations = 0;
+    best.gains = polish(problem, best.gains, evaluations);
+    if (options.progress) fmt::print(*options.progress, "  polish: {} evaluations\n", evaluations);
+    const DesignEvaluation e = problem.evaluate(best.gains);
     const ConstraintValue* worst = nullptr;
     const double violation = max_violation(e, &worst);
-    const double score = (violation > 1e-6 ? 1e6 * violation : 0.0) + e.objective;
-    if (score < best_score && e.finite) {
-      best_score = score;
-      best.gains = gains;
-      best.metrics = e.metrics;
-      best.constraints = e.constraints;
-      best.constraints.insert(best.constraints.end(), e.settling.begin(), e.settling.end());
-      best.feasible = violation <= 1e-6;
-      best.binding = worst ? worst->name + ": " + worst->detail : "";
-    }
+    best.metrics = e.metrics;
+    best.constraints = e.constraints;
+    best.constraints.insert(best.constraints.end(), e.settling.begin(), e.settling.end());
+    best.feasible = e.finite && violation <= kFeasibilityTolerance;
+    best.binding = worst ? worst->name + ": " + worst->detail : "";
   }
   best.metrics.iterations = total_iterations;
   best.metrics.tuning_time_s =

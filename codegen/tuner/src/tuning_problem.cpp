@@ -32,6 +32,14 @@ double effort(const Response& r) {
   return sum;
 }
 
+// The linear model has no saturation and no sensor noise; the nonlinear
+// plant overshoots a few percent more (MIL: 41 % where this model said 38 %,
+// 40.8 % where it said 38 %).
+// The tuner keeps this fraction of the wheel-speed and overshoot limits. The
+// torque limit is the pull-out torque itself: the model's torque is the
+// stepper's own spring, and 95 % of it was not reachable at the heavy corner.
+constexpr double kHeadroom = 0.95;
+
 }  // namespace
 
 TuningProblem::TuningProblem(const RobotSpec& spec) : spec_(spec) {
@@ -95,7 +103,7 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
     }
   }
   // Headroom: the linear model has no saturation, the real loop does.
-  add(e.constraints, "wheel_speed", peak_wheel / (0.9 * design.max_wheel_speed_rad_s) - 1,
+  add(e.constraints, "wheel_speed", peak_wheel / (kHeadroom * design.max_wheel_speed_rad_s) - 1,
       fmt::format("peak wheel speed {:.1f} rad/s at {}, limit 90% of {:.1f}", peak_wheel, wheel_at,
                   design.max_wheel_speed_rad_s));
   add(e.constraints, "wheel_accel", peak_accel / design.max_wheel_accel_rad_s2 - 1,
@@ -104,8 +112,9 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
   add(e.constraints, "tilt_setpoint", peak_setpoint / design.tilt_setpoint_limit_rad - 1,
       fmt::format("peak tilt set-point {:.2f} deg at {}, limit {:.2f}", peak_setpoint * 180 / pi, setpoint_at,
                   design.tilt_setpoint_limit_rad * 180 / pi));
-  add(e.constraints, "overshoot", overshoot / std::max(1e-9, req.max_overshoot_fraction) - 1,
-      fmt::format("overshoot {:.0f}% at {}, allowed {:.0f}%", 100 * overshoot, overshoot_at,
+  add(e.constraints, "overshoot", overshoot / (kHeadroom * std::max(1e-9, req.max_overshoot_fraction)) - 1,
+      fmt::format("overshoot {:.0f}% at {}, allowed {:.0f}% ({:.0f}% of the spec's {:.0f}%)", 100 * overshoot,
+                  overshoot_at, 100 * kHeadroom * req.max_overshoot_fraction, 100 * kHeadroom,
                   100 * req.max_overshoot_fraction));
   add(e.constraints, "torque", torque_ratio - 1,
       fmt::format("peak torque {:.0f}% of what the motor gives at that speed, at {}; limit 100%", 100 * torque_ratio,

@@ -120,11 +120,14 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
   const int push_steps = push_intervals(kPushDuration_s, T);
 
   ControllerOutputs applied;  // computed one period ago; zero before the first output
+  const long trim_steps = scenario.starts_balanced() ? std::lround(options.trim_s / T) : 0;
   run.samples.reserve(steps);
-  for (long k = 0; k < steps; ++k) {
+  for (long i = 0; i < trim_steps + steps; ++i) {
+    const long k = i - trim_steps;  // the scenario's own step count: 0 at its start
     MilSample s = observe(plant, spec, applied);
+    s.time_s = k * T;
     s.inputs = read_inputs(imu, plant, stepper);
-    if (commanding) {
+    if (commanding && k >= 0) {
       s.inputs.command_received = k % command_every == 0;
       s.inputs.speed_command_mm_s = speed_command_mm_s;
       s.speed_command_m_s = scenario.speed_step_m_s;
@@ -133,14 +136,14 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
 
     if (push_step >= 0 && k >= push_step && k < push_step + push_steps)
       plant.push_next_interval(scenario.push_N_s / push_steps);
-    // Instants as k * T, never accumulated, so they do not drift.
-    plant.step_to((k + 1) * T, actuator_inputs(applied));
-    imu.advance_to(sensor_offset_s + (k + 1) * T, plant.imu_kinematics());
+    // Instants as i * T, never accumulated, so they do not drift.
+    plant.step_to((i + 1) * T, actuator_inputs(applied));
+    imu.advance_to(sensor_offset_s + (i + 1) * T, plant.imu_kinematics());
     applied = s.outputs;
-    run.samples.push_back(s);
+    if (k >= 0) run.samples.push_back(s);
     if (plant.fallen()) {
       run.metrics.fell = true;
-      run.metrics.fell_at_s = plant.time_s();
+      run.metrics.fell_at_s = (k + 1) * T;  // the plant's time, from the scenario's start
       if (options.stop_when_fallen) break;
     }
   }

@@ -16,6 +16,8 @@ namespace {
 // as it can, the AVR's cycle count being the only clock.
 void no_sleep(avr_t*, avr_cycle_count_t) {}
 
+constexpr std::uint16_t kSleepOpcode = 0x9588;
+
 avr_cycle_count_t noop_timer(avr_t*, avr_cycle_count_t, void*) { return 0; }
 
 // simavr's logger prints everything logged without a core (the ELF loader's
@@ -73,13 +75,15 @@ bool AvrMachine::run_to(std::uint64_t target) {
   if (avr_->cycle >= target) return running();
   // A sleeping core jumps to its next timer; this one bounds the jump.
   avr_cycle_timer_register(avr_, target - avr_->cycle, noop_timer, this);
-  if (hook_) {
-    while (avr_->cycle < target && running()) {
-      avr_run(avr_);
-      hook_(avr_, hook_param_);
-    }
-  } else {
-    while (avr_->cycle < target && running()) avr_run(avr_);
+  while (avr_->cycle < target && running()) {
+    // simavr adds a nap to the cycle count in the call that executes SLEEP
+    // (up to the next timer event, where an interrupt usually wakes the core
+    // in the same call), and in the following calls while it stays asleep.
+    const bool napping = avr_->state == cpu_Sleeping || opcode_at(avr_->pc) == kSleepOpcode;
+    const std::uint64_t before = avr_->cycle;
+    avr_run(avr_);
+    if (napping) sleep_cycles_ += avr_->cycle - before;
+    if (hook_) hook_(avr_, hook_param_);
   }
   return running();
 }

@@ -42,6 +42,13 @@ class AvrMachine {
   // Calls `timer` at absolute cycle `when` (or now, if that has passed).
   void at_cycle(std::uint64_t when, avr_cycle_timer_t timer, void* param);
   std::uint8_t data(std::uint16_t address) const { return avr_->data[address]; }
+  // Cycles the core spent asleep so far (SLEEP until an interrupt): the
+  // time the firmware left free; the rest is its CPU load.
+  std::uint64_t sleep_cycles() const { return sleep_cycles_; }
+  // The instruction word at byte address `pc` of flash.
+  std::uint16_t opcode_at(std::uint32_t pc) const {
+    return pc + 1 <= avr_->flashend ? static_cast<std::uint16_t>(avr_->flash[pc] | (avr_->flash[pc + 1] << 8)) : 0;
+  }
   // Called after every instruction run_to executes (nullptr: none).
   void set_instruction_hook(void (*hook)(const avr_t*, void*), void* param) {
     hook_ = hook;
@@ -53,6 +60,7 @@ class AvrMachine {
   double clock_hz_ = 0;
   void (*hook_)(const avr_t*, void*) = nullptr;
   void* hook_param_ = nullptr;
+  std::uint64_t sleep_cycles_ = 0;
   std::map<char, std::pair<std::uint8_t, std::uint8_t>> external_;  // port -> (mask, value)
 };
 

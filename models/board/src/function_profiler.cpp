@@ -38,7 +38,9 @@ std::uint16_t stack_pointer(const avr_t* avr) {
 
 }  // namespace
 
-std::vector<ElfFunction> read_elf_functions(const std::string& elf_path) {
+namespace {
+
+std::vector<ElfFunction> read_elf_symbols(const std::string& elf_path, unsigned char type) {
   std::ifstream in(elf_path, std::ios::binary);
   if (!in) throw std::runtime_error("PIL board: cannot read '" + elf_path + "'");
   const std::vector<char> file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -52,13 +54,18 @@ std::vector<ElfFunction> read_elf_functions(const std::string& elf_path) {
     const auto strings = read_at<Elf32_Shdr>(file, header.e_shoff + section.sh_link * header.e_shentsize);
     for (std::size_t at = 0; at + sizeof(Elf32_Sym) <= section.sh_size; at += sizeof(Elf32_Sym)) {
       const auto symbol = read_at<Elf32_Sym>(file, section.sh_offset + at);
-      if (ELF32_ST_TYPE(symbol.st_info) != STT_FUNC || symbol.st_name >= strings.sh_size) continue;
+      if (ELF32_ST_TYPE(symbol.st_info) != type || symbol.st_name >= strings.sh_size) continue;
       const char* name = file.data() + strings.sh_offset + symbol.st_name;
       functions.push_back({demangled_name(name), symbol.st_value, symbol.st_size});
     }
   }
   return functions;
 }
+
+}  // namespace
+
+std::vector<ElfFunction> read_elf_functions(const std::string& elf_path) { return read_elf_symbols(elf_path, STT_FUNC); }
+std::vector<ElfSymbol> read_elf_objects(const std::string& elf_path) { return read_elf_symbols(elf_path, STT_OBJECT); }
 
 FunctionProfiler::FunctionProfiler(const std::string& elf_path, const std::vector<std::string>& names,
                                    std::vector<FunctionProfile>& profiles)

@@ -24,6 +24,10 @@ struct ElfFunction {
 // The FUNC symbols of an AVR ELF; throws std::runtime_error when unreadable.
 std::vector<ElfFunction> read_elf_functions(const std::string& elf_path);
 
+// Its OBJECT symbols (variables: addresses in data space, 0x800000 + RAM address).
+using ElfSymbol = ElfFunction;
+std::vector<ElfSymbol> read_elf_objects(const std::string& elf_path);
+
 class FunctionProfiler {
  public:
   // Throws std::invalid_argument when a name is not a function of the ELF.

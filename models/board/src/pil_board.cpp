@@ -57,6 +57,14 @@ class PilBoard::Impl {
   std::unique_ptr<avr_vcd_t> vcd_;
   std::unique_ptr<board::FunctionProfiler> profiler_;
 
+  // The hand (PilOptions::hand): while held_, the plant waits at rest; once
+  // let go, the plant's clock starts at plant_offset_s_ of AVR time and its
+  // microstep zero is the count at that instant.
+  bool held_ = false;
+  double plant_offset_s_ = 0;
+  std::array<long, 2> step_offset_{};
+  ImuKinematics held_truth_;
+
   std::uint64_t window_cycles_ = 0;
   std::uint64_t windows_done_ = 0;
   std::size_t next_fault_ = 0;
@@ -70,6 +78,9 @@ class PilBoard::Impl {
   void set_battery(double volts);
   void apply_events(double window_start_s, double window_end_s);
   void run_window();
+  void hold_window(double end_s);
+  void release(double at_s);
+  bool drivers_enabled() const;
   void record_sample();
   void open_vcd();
   void queue_script();
@@ -79,6 +90,14 @@ namespace {
 
 Mpu6050Params chip_params(const RobotSpec& spec, std::uint64_t seed) {
   return Mpu6050Params::from_spec(spec.imu, seed);
+}
+
+// Held still at `tilt_rad` (forward positive): the sensor feels gravity only.
+ImuKinematics held_still(double tilt_rad) {
+  ImuKinematics k;
+  k.specific_force_m_s2 = {-standard_gravity_m_s2 * std::sin(tilt_rad), 0.0, standard_gravity_m_s2 * std::cos(tilt_rad)};
+  k.angular_rate_rad_s = {0, 0, 0};
+  return k;
 }
 
 }  // namespace
@@ -96,7 +115,10 @@ PilBoard::Impl::Impl(const RobotSpec& spec, const std::string& elf_path, const P
   PlantPoint start;
   start.tilt_rad = options_.initial_tilt_rad;
   plant_.reset(start);
-  truth_ = plant_.imu_kinematics();
+  held_ = options_.hand.hold;
+  held_truth_ = held_still(options_.initial_tilt_rad);
+  truth_ = held_ ? held_truth_ : plant_.imu_kinematics();
+  if (held_) record_.released_at_s = -1;
   chip_.advance_to(0, truth_);
 
   twi_ = std::make_unique<board::TwiMpu6050>(machine_, chip_, options_.pins.sda, [this] { return truth_; },
@@ -183,10 +205,18 @@ void PilBoard::Impl::run_window() {
     return;
   }
 
+  if (held_) {
+    hold_window(end_s);
+    return;
+  }
   PlantInputs inputs;
-  if (stepper_) inputs.microstep_target = stepper_->positions();
+  if (stepper_) {
+    std::array<long, 2> target = stepper_->positions();
+    for (int w = 0; w < 2; ++w) target[w] -= step_offset_[w];
+    inputs.microstep_target = target;
+  }
   if (dc_) inputs.duty = dc_->take_duty();
-  const StepResult step = plant_.step_to(end_s, inputs);
+  const StepResult step = plant_.step_to(end_s - plant_offset_s_, inputs);
   truth_ = plant_.imu_kinematics();
   twi_->advance_to(end_s, truth_);
   if (dc_)
@@ -203,10 +233,35 @@ void PilBoard::Impl::run_window() {
   }
 }
 
+bool PilBoard::Impl::drivers_enabled() const {
+  return stepper_ ? stepper_->enabled() : dc_ && dc_->enabled();
+}
+
+// The robot in the hand: the sensor runs on gravity, pulses move nothing.
+void PilBoard::Impl::hold_window(double end_s) {
+  if (dc_) dc_->take_duty();
+  truth_ = held_truth_;
+  twi_->advance_to(end_s, truth_);
+  ++windows_done_;
+  if (drivers_enabled() || end_s >= options_.hand.release_at_s - 1e-12) release(end_s);
+  record_sample();
+}
+
+// Lets go at `at_s` (the end of a window): the plant starts from rest at the
+// held tilt, its wheels at the positions the drivers hold now.
+void PilBoard::Impl::release(double at_s) {
+  held_ = false;
+  record_.released_at_s = at_s;
+  plant_offset_s_ = at_s;
+  if (stepper_) step_offset_ = stepper_->positions();
+  truth_ = plant_.imu_kinematics();
+}
+
 void PilBoard::Impl::record_sample() {
   PilSample s;
   s.avr_time_s = now_s();
-  s.plant_time_s = plant_.time_s();
+  s.plant_time_s = plant_.time_s() + plant_offset_s_;
+  s.held = held_;
   s.tilt_rad = plant_.tilt_rad();
   s.tilt_rate_rad_s = plant_.tilt_rate_rad_s();
   for (int w = 0; w < 2; ++w) {
@@ -216,6 +271,7 @@ void PilBoard::Impl::record_sample() {
   }
   if (stepper_) {
     s.microsteps = stepper_->positions();
+    for (int w = 0; w < 2; ++w) s.microsteps[w] -= step_offset_[w];
     s.drivers_enabled = stepper_->enabled();
   }
   if (dc_) s.drivers_enabled = dc_->enabled();
@@ -272,6 +328,7 @@ PilRun PilBoard::Impl::finish() {
   }
   if (record_.stop_reason.empty()) record_.stop_reason = "time";
   record_.counters.cycles = machine_.cycle();
+  record_.counters.sleep_cycles = machine_.sleep_cycles();
   record_.simulated_s = now_s();
   record_.wall_s = std::chrono::duration<double>(wall_).count();
   record_.speed_ratio = record_.wall_s > 0 ? record_.simulated_s / record_.wall_s : 0;
@@ -296,6 +353,7 @@ PilRun PilBoard::finish() { return impl_->finish(); }
 const Mpu6050& PilBoard::sensor() const { return impl_->chip_; }
 const Plant& PilBoard::plant() const { return impl_->plant_; }
 std::uint64_t PilBoard::cycle() const { return impl_->machine_.cycle(); }
+std::uint64_t PilBoard::sleep_cycles() const { return impl_->machine_.sleep_cycles(); }
 
 PilRun run_pil(const RobotSpec& spec, const std::string& elf_path, const PilOptions& options) {
   PilBoard board(spec, elf_path, options);

@@ -52,7 +52,7 @@ void on_frame(void*, const MspFrame& frame) {
 const HealthConfig kHealth = {samples_within_ms(20, 500), samples_within_ms(20, 500),
                               samples_within_ms(100, 500), samples_within_ms(20, 500),
                               accel_norm_bound_sq(8192, -500), accel_norm_bound_sq(8192, 500)};
-const SupervisorConfig kSupervisor = {450, 50, samples_within_ms(1000, 500)};
+const SupervisorConfig kSupervisor = {450, 50, samples_within_ms(1000, 500), 450};
 const BatteryConfig kBattery = {battery_adc_counts(10500, 3000, 5000),
                                 battery_adc_counts(10800, 3000, 5000), 50};
 const StepTimerConfig kTimer = make_step_timer(16000000ul / 8, 20000);
@@ -83,7 +83,7 @@ int main() {
     const SupervisorInputs in = {sensor_fault,
                                  battery.update(g_input_adc) ? uint8_t(kFaultLowBattery)
                                                              : uint8_t(kFaultNone),
-                                 true, g_input_rate};
+                                 true, g_input_rate, g_input_byte == 0xFF};
     const bool enabled = supervisor.update(in);
     const DriveDemand demand = drive_demand(g_requests.rc, link.step(), mapping);
     rate = slew_step_rate(rate, static_cast<int16_t>(g_input_rate + demand.forward), 40);

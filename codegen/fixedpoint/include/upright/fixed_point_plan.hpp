@@ -36,7 +36,7 @@ class FixedPointError : public std::runtime_error {
 };
 
 struct Format {
-  int bits = 32;          // container: 16 or 32 (intermediate sums are int64)
+  int bits = 32;          // container: 16 or 32 (no value is wider)
   int frac = 0;           // fraction bits
   double unit = 1;        // base unit in SI
   std::string unit_name;  // e.g. "rad", "gyro LSB", "count/step"
@@ -69,6 +69,19 @@ struct Constant {
   std::string comment;     // real value and unit
 };
 
+// A gain the firmware may change at run time (MSP SET_PID): an int32 in the
+// State's Gains, settable from 0 to max_percent of its default; every range
+// and bound of the plan holds over that whole range.
+struct RuntimeGain {
+  std::string name;        // constant k<name> holds the default, k<name>Shift its shift
+  std::string field;       // member of the generated Gains / GainPercents
+  double default_value = 0;  // the design's gain, SI (e.g. rad/s per rad)
+  std::string unit;
+  int64_t default_k = 0;
+  int shift = 0;
+  double si_per_k = 0;     // the real gain one unit of k represents
+};
+
 struct Budget {
   std::string signal;
   double bound = 0, budget = 0;
@@ -77,11 +90,13 @@ struct Budget {
 
 struct FixedPointPlan {
   bool dc_motor = false;
-  bool byte_aligned = true;        // every format a whole number of bytes of fraction
+  bool byte_aligned = true;        // every shift a whole number of bytes (or one or two bits)
   std::vector<Signal> signals;
   std::vector<Constant> constants;
-  std::vector<int32_t> atan_coefficients_q24;  // odd polynomial t * P(t^2), P's coefficients
+  std::vector<int16_t> atan_coefficients_q18;  // atan(t) = t + t Q(v^2), v = 2t; Q's coefficients, Q18
   double atan_error_rad = 0;                   // bound of the fixed-point atan2
+  int max_gain_percent = 200;                  // run-time gains: 0 .. this percent of the default
+  std::vector<RuntimeGain> runtime_gains;
   std::vector<Budget> budgets;                 // the spec's error budgets against the bounds
   std::vector<std::string> saturation_sites;   // index = site id in the generated code
 
@@ -96,8 +111,17 @@ struct InputDomain {
 };
 InputDomain input_domain(const ControllerDesign& design);
 
-// Throws FixedPointError when the design does not fit or misses a budget.
+// Throws FixedPointError when the design does not fit or misses a budget
+// (at the largest settable gains).
 FixedPointPlan analyse(const RobotSpec& spec, const ControllerDesign& design);
+
+// The design with its run-time gains at the given percentages of the
+// defaults (clamped to max_gain_percent), as the generated gains_from_percent
+// sets them: what the double reference runs for a SET_PID setting.
+struct GainPercents {
+  int speed_kp = 100, speed_ki = 100, angle_kp = 100, angle_ki = 100, angle_kd = 100;
+};
+ControllerDesign with_gain_percents(const ControllerDesign& design, const GainPercents& p, int max_percent);
 
 // The fixed-point atan2 of the generated code, run on the host: tilt =
 // atan2(-accel_x, accel_z) in the plan's angle format (raw).

@@ -24,7 +24,7 @@ struct RawOutputs {
 };
 
 struct RawState {
-  int32_t gyro_bias_q8 = 0, tilt = 0, tilt_rate = 0, speed_integral = 0, angle_integral = 0, wheel_speed = 0;
+  int32_t gyro_bias = 0, tilt = 0, tilt_rate = 0, speed_integral = 0, angle_integral = 0, wheel_speed = 0;
   int32_t wheel_speed_left = 0, wheel_speed_right = 0, last_counts_left = 0, last_counts_right = 0;
   int32_t motor_integral_left = 0, motor_integral_right = 0, motor_error_left = 0, motor_error_right = 0;
   int32_t speed_command = 0, turn_command = 0;
@@ -39,6 +39,8 @@ class GeneratedController {
   virtual void reset(int32_t gyro_bias_q8) = 0;
   virtual RawOutputs step(const ControllerInputs& in) = 0;
   virtual RawState state() const = 0;
+  // The run-time gains at these percentages of the defaults (SET_PID).
+  virtual void set_gain_percents(const GainPercents& percents) = 0;
 };
 
 // The generated controllers compiled into this build (library

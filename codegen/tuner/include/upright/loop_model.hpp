@@ -35,6 +35,10 @@ struct LoopPlant {
   Eigen::VectorXd push_response;    // state one period after a 1 N s push from rest
   double wheel_radius_m = 0;
   double peak_torque_N_m = 0;       // stepper: pull-out at rest; dc: stall torque
+  // The accelerometer's zero-g bias seen as tilt at upright: a constant
+  // error the speed loop's integrator must work off (gyro bias is calibrated
+  // out at start, accelerometer bias is not).
+  double accel_tilt_bias_rad = 0;
   std::string corner = "nominal";
 };
 

@@ -18,7 +18,7 @@ namespace upright {
 
 struct TuneOptions {
   std::ostream* progress = nullptr;  // iteration lines; null: quiet
-  int max_iterations = 80;
+  int max_iterations = 40;
   int starts = 4;                    // deterministic starting points from a random search
 };
 

@@ -48,6 +48,10 @@ struct MilOptions {
   double calibration_s = 0.5;
   double command_interval_s = 0.1;   // EZ-GUI sends SET_RAW_RC every 100 ms
   double duration_s = 0;             // 0: the scenario's duration
+  // A scenario that starts balanced (Scenario::starts_balanced) is preceded by
+  // this long of balancing from upright: the speed integrator takes up the
+  // accelerometer's bias before the push or the speed step. Not recorded.
+  double trim_s = 6.0;
   bool stop_when_fallen = true;
   PlantOptions plant;
 };

@@ -75,9 +75,21 @@ struct BatteryEvent {     // from at_s on, the pack is at voltage_V
   double voltage_V = 0;
 };
 
+// A hand holds the robot still at PilOptions::initial_tilt_rad while the
+// firmware boots and calibrates its gyro, as a user does, and lets go once
+// the firmware has enabled the motor drivers (it armed), or at release_at_s
+// if that comes first. While held the plant is not stepped; the MPU6050
+// senses gravity only. The plant starts at the release instant from rest at
+// the initial tilt, with the step counts of the held time as its zero.
+struct Hand {
+  bool hold = false;
+  double release_at_s = 1e9;          // at the latest
+};
+
 struct PilOptions {
   double seconds = 1;
   double initial_tilt_rad = 0;
+  Hand hand;
   double push_N_s = 0;                 // horizontal impulse on the body at its CoM
   double push_at_s = 0;
   std::vector<RcFrame> drive;
@@ -112,6 +124,7 @@ struct PilSample {        // one per lock-step window, at its end
   std::array<double, 2> duty{};        // DC: measured over the window, signed
   std::array<long, 2> encoder_counts{};// DC: edges put out on the encoder lines
   bool drivers_enabled = false;        // A4988 ENABLE low / TB6612 STBY high
+  bool held = false;                   // the hand still holds the robot (Hand)
 };
 
 struct UartByte {
@@ -166,6 +179,7 @@ struct FunctionProfile {  // cycles from a function's first instruction through 
 
 struct PilCounters {
   std::uint64_t cycles = 0;
+  std::uint64_t sleep_cycles = 0;      // the core asleep: 1 - sleep/cycles is the CPU load
   std::array<StepCounter, 2> steps;
   DebugPinStats debug_pin;
   std::uint64_t twi_starts = 0;
@@ -189,6 +203,7 @@ struct PilRun {
   std::vector<FunctionProfile> profiles;  // in the order of PilOptions::profile_functions
   bool fallen = false;
   double fallen_at_s = 0;
+  double released_at_s = 0;            // AVR time the hand let go (0: not held; negative: never let go)
   std::string stop_reason;             // "time", "fallen", "avr crashed", "avr done"
   double simulated_s = 0;
   double wall_s = 0;
@@ -224,6 +239,7 @@ class PilBoard {
   const Mpu6050& sensor() const;
   const Plant& plant() const;
   std::uint64_t cycle() const;
+  std::uint64_t sleep_cycles() const;  // so far (PilCounters::sleep_cycles)
 
  private:
   class Impl;

@@ -162,6 +162,11 @@ struct Scenario {
   double push_at_s = 0;
   double speed_step_m_s = 0;      // commanded forward speed step
   double duration_s = 0;
+  // Released from a tilt, a scenario starts at boot and includes working off
+  // the accelerometer's bias; a push or a speed step is given to a robot that
+  // is already balancing (trimmed), as a person tests it. The linear model
+  // and MIL/SIL/PIL all follow this rule.
+  bool starts_balanced() const { return initial_tilt_rad == 0; }
 };
 
 struct RobustnessSpec {

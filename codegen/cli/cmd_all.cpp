@@ -1,0 +1,363 @@
+// upright all SPEC [--design FILE] [--generated DIR] [--build-dir DIR] [--report FILE]
+//                  [--no-faults] [--no-trace]
+//
+// The whole chain, stage by stage, with a progress line per stage on stderr:
+//   tune -> generate -> verify mil -> verify sil -> build -> verify pil
+//   (bit-exact generated code on simavr, then the closed loop with the
+//   firmware ELF) -> fault matrix -> report
+// PIL needs the ELF, so it comes after the build. It stops at the first
+// failing stage with that stage's reason and exit status (1: a requirement
+// or check failed, 2: bad input). After a failed check the report of what
+// ran is still written (the failing table is what one needs to read);
+// after bad input nothing is written. --keep-going runs on past failed
+// checks (the stages that need a failed one are not run) for a full report.
+//
+// SIL runs the generated code compiled into this binary: it must be the
+// code this run generated (the committed generated/<robot>/ when the tuner
+// reproduces the committed design). When it is not, the SIL stage fails
+// and says to rebuild.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <optional>
+
+#include "build_support.hpp"
+#include "commands.hpp"
+#include "pil_level.hpp"
+#include "pipeline.hpp"
+#include "upright/design_file.hpp"
+#include "upright/fault_matrix.hpp"
+#include "upright/report_collect.hpp"
+#include "upright/sil_closed_loop.hpp"
+#include "upright/spec_loader.hpp"
+#include "upright/spec_summary.hpp"
+
+namespace upright::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+using verify::VerifiedRun;
+
+struct AllOptions {
+  std::string spec_path, design_path, generated_root, build_dir, report_path;
+  bool faults = true, trace = true, keep_going = false;
+};
+
+// The stages in order; each reports into the ReportData as it goes.
+class Pipeline {
+ public:
+  explicit Pipeline(const AllOptions& o) : o_(o) {}
+  void run();
+
+ private:
+  // Runs one stage unless a stage it needs failed; `needs` are stage names.
+  void stage(const std::string& name, const std::vector<std::string>& needs, const std::function<void()>& body);
+  void tune_stage();
+  void generate_stage();
+  void mil_stage();
+  void sil_stage();
+  void build_stage();
+  void pil_stage();
+  void faults_stage();
+  void write_report();
+  double arming_estimate_s() const;
+  std::string report_path() const { return o_.report_path.empty() ? out_dir_ + "/report.html" : o_.report_path; }
+
+  AllOptions o_;
+  RobotSpec spec_;
+  report::ReportData data_;
+  std::string out_dir_, design_path_;
+  CascadeGains gains_;
+  ControllerDesign design_;
+  fixedpoint::Generation generation_;
+  std::vector<VerifiedRun> mil_;
+  FirmwareBuild firmware_;
+  std::size_t index_ = 0;
+  std::optional<fixedpoint::SilOpenLoopReport> sil_report_;
+  std::optional<Exit> first_failure_;  // --keep-going: the first stage's failure, rethrown at the end
+};
+
+const std::vector<std::string> kStages = {"tune", "generate", "verify mil", "verify sil", "build",
+                                          "verify pil", "fault matrix", "report"};
+
+void progress(const std::string& line) { std::cerr << "upright all: " << line << std::endl; }
+
+void Pipeline::stage(const std::string& name, const std::vector<std::string>& needs,
+                     const std::function<void()>& body) {
+  ++index_;
+  report::Stage& s = data_.stages.at(index_ - 1);
+  for (const report::Stage& before : data_.stages)
+    if (std::find(needs.begin(), needs.end(), before.name) != needs.end() && before.status == "failed") {
+      s.detail = "needs " + before.name + ", which failed";
+      progress(fmt::format("[{}/{}] {} not run: {}", index_, kStages.size(), name, s.detail));
+      return;
+    }
+  progress(fmt::format("[{}/{}] {} ...", index_, kStages.size(), name));
+  const auto start = std::chrono::steady_clock::now();
+  auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  try {
+    body();
+  } catch (const Exit& e) {
+    s.status = "failed";
+    s.seconds = seconds();
+    s.detail = e.message;
+    progress(fmt::format("[{}/{}] {} FAILED after {:.1f} s (exit {}): {}", index_, kStages.size(), name, s.seconds,
+                         e.status, e.message));
+    const Exit failure{e.status, fmt::format("upright all: stopped at {}: {}", name, e.message)};
+    if (e.status == 1 && o_.keep_going && name != "report") {
+      if (!first_failure_) first_failure_ = failure;
+      return;
+    }
+    if (e.status == 1 && name != "report") write_report();
+    throw failure;
+  }
+  s.seconds = seconds();
+  if (s.status.empty() || s.status == "not run") s.status = "passed";
+  progress(fmt::format("[{}/{}] {} {} ({:.1f} s){}", index_, kStages.size(), name, s.status, s.seconds,
+                       s.detail.empty() ? "" : ": " + s.detail));
+}
+
+void Pipeline::run() {
+  spec_ = load_spec(o_.spec_path);  // a spec error ends here with status 2, nothing written
+  const fs::path root = fs::absolute(o_.spec_path).parent_path().parent_path();
+  const fs::path generated_root = o_.generated_root.empty() ? root / "generated" : fs::path(o_.generated_root);
+  out_dir_ = (generated_root / spec_.name).string();
+  data_.robot = spec_.name;
+  data_.spec_path = o_.spec_path;
+  data_.spec_sha256 = spec_.source_sha256;
+  data_.tool_version = std::string("upright ") + UPRIGHT_VERSION;
+  data_.spec_summary = summary_text(spec_);
+  for (const std::string& n : kStages) data_.stages.push_back({n, "not run", 0, ""});
+  data_.notes.push_back("PIL's I2C timing is approximate: simavr 1.6 gives every TWI byte a fixed 9 us and its own "
+                        "status codes (docs/FINDINGS.md).");
+
+  stage("tune", {}, [&] { tune_stage(); });
+  stage("generate", {"tune"}, [&] { generate_stage(); });
+  stage("verify mil", {"tune"}, [&] { mil_stage(); });
+  stage("verify sil", {"generate"}, [&] { sil_stage(); });
+  stage("build", {"generate"}, [&] { build_stage(); });
+  stage("verify pil", {"build"}, [&] { pil_stage(); });
+  stage("fault matrix", {"build"}, [&] { faults_stage(); });
+  stage("report", {}, [&] { write_report(); });
+  if (first_failure_) throw *first_failure_;
+  std::cout << fmt::format("upright all: {} passes every stage; report {}\n", spec_.name, report_path());
+}
+
+void Pipeline::tune_stage() {
+  if (!o_.design_path.empty()) {
+    if (!fs::exists(o_.design_path)) throw Exit{2, o_.design_path + ": no such design file"};
+    design_path_ = o_.design_path;
+    gains_ = read_design_file(design_path_).gains;
+    data_.stages[index_ - 1].status = "skipped";
+    data_.stages[index_ - 1].detail = "gains from " + design_path_;
+  } else {
+    TuneOptions options;
+    options.progress = &std::cerr;
+    const TuneResult result = tune(spec_, options);
+    print_tune_result(spec_, result);
+    if (!result.feasible)
+      throw Exit{1, fmt::format("the requirements cannot all be met; binding constraint: {}", result.binding)};
+    design_path_ = write_tuned_design(o_.spec_path, spec_, result, fs::path(out_dir_).parent_path().string());
+    gains_ = result.gains;
+    data_.stages[index_ - 1].detail = "wrote " + design_path_;
+  }
+  data_.design_path = design_path_;
+  design_ = make_controller_design(spec_, gains_);
+  data_.gains = report::gain_rows(spec_, gains_);
+  report::add_loop_analysis(spec_, design_, data_);
+}
+
+void Pipeline::generate_stage() {
+  generation_ = generate_from_design(spec_, design_path_, UPRIGHT_TEMPLATES_DIR);
+  fixedpoint::write_generated(out_dir_, generation_.files);
+  report::add_fixed_point(generation_.plan, nullptr, data_);
+  data_.stages[index_ - 1].detail = fmt::format("wrote {} ({} files)", out_dir_, generation_.files.size());
+}
+
+void Pipeline::mil_stage() {
+  const ControllerDesign design = design_;
+  const auto reference = [design] { return std::make_unique<verify::ReferenceLoopController>(design); };
+  mil_ = verify::run_scenarios(spec_, reference, {}, [](const std::string& l) { std::cerr << "  mil: " << l << '\n'; });
+  std::cout << verify::requirements_table(mil_, spec_, "MIL");
+  report::add_requirements(mil_, "MIL", data_);
+  report::add_traces(mil_, "MIL", data_);
+  if (!verify::all_passed(mil_)) {
+    int failed = 0;
+    for (const VerifiedRun& v : mil_) failed += v.passed() ? 0 : 1;
+    throw Exit{1, fmt::format("{} of {} MIL runs fail their requirements (table above)", failed, mil_.size())};
+  }
+}
+
+void Pipeline::sil_stage() {
+  const fs::path compiled_from = fs::path(UPRIGHT_SOURCE_DIR) / "generated" / spec_.name;
+  if (!fixedpoint::make_generated_controller(spec_.name))
+    throw Exit{2, spec_.name + ": its generated controller is not built into this binary"};
+  const std::vector<std::string> stale = fixedpoint::stale_files(compiled_from.string(), generation_.files);
+  if (!stale.empty())
+    throw Exit{1, fmt::format("the generated code built into this binary ({}) is not this run's generation "
+                              "(differs: {}); rebuild upright with this generation in {} and rerun with --design {}",
+                              compiled_from.string(), fmt::join(stale, ", "), compiled_from.string(), design_path_)};
+  std::vector<std::string> failures;
+  // (a) open loop: random/extreme inputs and the MIL runs' recorded inputs.
+  auto generated = fixedpoint::make_generated_controller(spec_.name);
+  std::vector<fixedpoint::SilRun> runs = fixedpoint::make_sil_runs(design_, 120000, 42);
+  const std::vector<fixedpoint::SilRun> recorded = verify::recorded_sil_runs(mil_);
+  runs.insert(runs.end(), recorded.begin(), recorded.end());
+  sil_report_ = fixedpoint::run_sil_open_loop(generation_.plan, design_, *generated, runs);
+  std::cout << sil_report_->text();
+  if (!sil_report_->passed()) failures.push_back("open-loop error bounds");
+  data_.fixed_point.clear();
+  report::add_fixed_point(generation_.plan, &*sil_report_, data_);
+  // (b) closed loop: the same scenarios with the generated code, and tilt against MIL.
+  const std::vector<VerifiedRun> sil = verify::run_scenarios(
+      spec_, verify::sil_controller_factory(spec_, design_), {},
+      [](const std::string& l) { std::cerr << "  sil: " << l << '\n'; });
+  std::cout << verify::requirements_table(sil, spec_, "SIL");
+  report::add_requirements(sil, "SIL", data_);
+  report::add_traces(sil, "SIL", data_);
+  if (!verify::all_passed(sil)) failures.push_back("SIL requirements");
+  const double tolerance = spec_.requirements.sil_tilt_tolerance_rad;
+  double worst = 0;
+  bool within = sil.size() == mil_.size();
+  for (std::size_t i = 0; i < mil_.size() && i < sil.size(); ++i) {
+    const verify::TiltComparison c = verify::compare_tilt(mil_[i].run, sil[i].run);
+    worst = std::max(worst, c.max_difference_rad);
+    within = within && c.within(tolerance);
+  }
+  if (!within) failures.push_back(fmt::format("tilt against MIL ({:.4f} deg, tolerance {:.3f})", worst * 180 / pi,
+                                              tolerance * 180 / pi));
+  data_.stages[index_ - 1].detail = fmt::format("max |tilt SIL - MIL| {:.4f} deg", worst * 180 / pi);
+  if (!failures.empty()) throw Exit{1, "SIL fails: " + fmt::format("{}", fmt::join(failures, "; "))};
+}
+
+void Pipeline::build_stage() {
+  firmware_ = build_firmware(o_.spec_path, out_dir_, o_.build_dir, UPRIGHT_TEMPLATES_DIR);
+  std::cout << fmt::format("upright build {}: {}\n", firmware_.robot, firmware_.elf);
+  report::add_memory({firmware_.sizes, firmware_.stack, firmware_.flash_limit, firmware_.ram_limit,
+                      firmware_.eeprom_limit},
+                     data_);
+  check_firmware_budgets(firmware_);
+  data_.stages[index_ - 1].detail =
+      fmt::format("flash {} B, RAM {} B, stack {} B", firmware_.sizes.flash(), firmware_.sizes.static_ram(),
+                  firmware_.stack.worst_bytes);
+}
+
+fs::path firmware_config_header(const FirmwareBuild& b) {
+  // build_firmware renders it to <build>/config/ beside <build>/cmake/upright_firmware.elf.
+  return fs::path(b.elf).parent_path().parent_path() / "config" / "upright_firmware_config.hpp";
+}
+
+double Pipeline::arming_estimate_s() const {
+  const faults::FirmwareConstants c = faults::FirmwareConstants::from_header(firmware_config_header(firmware_).string());
+  return 0.1 + c.at("kCalibrationSamples") / spec_.mcu.control_rate_hz + 2 * c.at("kRearmHoldMs") * 1e-3;
+}
+
+// The closed loop on the PIL board, as the report's third overlay: the
+// first scenario released from a tilt (held by hand until the firmware arms,
+// time zero at the release), else the first push (time zero at arming).
+void Pipeline::pil_stage() {
+  std::vector<std::string> failures;
+  // verify_pil_level builds generated/<robot>/ of the source tree, the code
+  // compiled into this binary: it is this run's generation only when the SIL
+  // stage found them equal.
+  std::string exactness = "bit-exactness not checked (needs verify sil)";
+  if (data_.stages.at(3).status == "passed") {
+    exactness = "bit-exact";
+    if (!verify_pil_level(o_.spec_path, spec_, design_, mil_)) {
+      failures.push_back("PIL bit-exactness");
+      exactness = "NOT bit-exact";
+    }
+  }
+  const Scenario* scenario = nullptr;
+  for (const Scenario& s : spec_.requirements.scenarios)
+    if (!scenario && (s.initial_tilt_rad != 0 || s.push_N_s != 0)) scenario = &s;
+  if (!scenario) throw Exit{2, "the spec has no scenario released from a tilt or pushed to run on PIL"};
+  PilOptions o;
+  const double arming_s = arming_estimate_s();
+  o.seconds = arming_s + 0.1 + scenario->duration_s;
+  o.initial_tilt_rad = scenario->initial_tilt_rad;
+  o.hand.hold = scenario->initial_tilt_rad != 0;
+  o.push_N_s = scenario->push_N_s;
+  o.push_at_s = arming_s + 0.05 + scenario->push_at_s;
+  o.stop_when_fallen = true;  // the plot ends where the robot lies on the floor
+  std::string ns = spec_.name;
+  for (char& ch : ns) ch = ch == '-' ? '_' : ch;
+  o.profile_functions = {ns + "::step", "upright::fw::robot_step"};
+  if (spec_.actuator.type == ActuatorType::stepper) o.profile_functions.push_back("__vector_11");
+  const PilRun run = run_pil(spec_, firmware_.elf, o);
+  const double shift = o.hand.hold ? run.released_at_s : arming_s + 0.05;
+  data_.traces.push_back(report::pil_trace(run, spec_, scenario->name, shift));
+  report::add_cycles(run, spec_, data_);
+  std::cout << fmt::format("PIL closed loop ({}): {:.2f} s simulated at {:.2f}x real time, fell {}\n", scenario->name,
+                           run.simulated_s, run.speed_ratio, run.fallen ? "yes" : "no");
+  if (run.stop_reason != "time" && !run.fallen) failures.push_back("the AVR stopped: " + run.stop_reason);
+  if (run.fallen) failures.push_back(fmt::format("the robot fell in {} at {:.2f} s", scenario->name, run.fallen_at_s));
+  if (o.hand.hold && run.released_at_s <= 0) failures.push_back("the firmware never armed, the hand never let go");
+  if (!failures.empty()) throw Exit{1, exactness + "; " + fmt::format("{}", fmt::join(failures, "; "))};
+  data_.stages[index_ - 1].detail = fmt::format("{}; {} balanced on the simulated ATmega328P", exactness, scenario->name);
+}
+
+void Pipeline::faults_stage() {
+  if (!o_.faults) {
+    data_.stages[index_ - 1].status = "skipped";
+    data_.stages[index_ - 1].detail = "--no-faults";
+    return;
+  }
+  const faults::FaultContext context{spec_, firmware_.elf,
+                                     faults::FirmwareConstants::from_header(firmware_config_header(firmware_).string())};
+  std::vector<faults::FaultOutcome> outcomes;
+  int failed = 0;
+  for (const faults::FaultCase& c : faults::fault_matrix(spec_)) {
+    outcomes.push_back(faults::run_case(c, context));
+    const faults::FaultOutcome& r = outcomes.back();
+    failed += r.passed() ? 0 : 1;
+    progress(fmt::format("  fault {:<26} {}  {}", r.name, r.passed() ? "pass" : "FAIL", r.summary));
+  }
+  report::add_faults(outcomes, data_);
+  data_.stages[index_ - 1].detail = fmt::format("{} of {} cases pass", outcomes.size() - failed, outcomes.size());
+  if (failed > 0) throw Exit{1, fmt::format("{} of {} fault cases fail (report: fault matrix)", failed, outcomes.size())};
+}
+
+void Pipeline::write_report() {
+  if (o_.trace && data_.traceability.empty() && !design_path_.empty()) {
+    try {
+      report::add_traceability(o_.spec_path, gains_, UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION, data_);
+    } catch (const std::exception& e) {
+      data_.traceability_method = std::string("not derived: ") + e.what();
+    }
+  }
+  const std::string path = report_path();
+  if (data_.stages.back().status == "not run" && index_ == kStages.size()) data_.stages.back().status = "passed";
+  try {
+    report::write_report(path, data_);
+  } catch (const std::runtime_error& e) {
+    throw Exit{2, e.what()};
+  }
+  progress("wrote " + path);
+}
+
+}  // namespace
+
+void add_all_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "all", "tune -> generate -> verify MIL/SIL -> build -> verify PIL -> fault matrix -> report, stopping at the "
+             "first failing stage");
+  auto o = std::make_shared<AllOptions>();
+  cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
+  cmd->add_option("--design", o->design_path, "skip tuning: take the gains from this design file");
+  cmd->add_option("--generated", o->generated_root, "folder holding <robot>/ (default generated/ beside models/)");
+  cmd->add_option("--build-dir", o->build_dir, "firmware build folder (default build/avr/<robot>/)");
+  cmd->add_option("--report", o->report_path, "report file (default <generated>/<robot>/report.html)");
+  cmd->add_flag("!--no-faults", o->faults, "skip the fault matrix");
+  cmd->add_flag("!--no-trace", o->trace, "skip the traceability derivation (perturbing each spec key)");
+  cmd->add_flag("--keep-going", o->keep_going,
+                "after a failed check, run the stages that do not depend on it, write the whole report, then exit 1");
+  cmd->callback([o] { Pipeline(*o).run(); });
+}
+
+}  // namespace upright::cli

@@ -1,0 +1,28 @@
+// Pieces of the sub-commands that `upright all` calls as stages.
+#pragma once
+
+#include <string>
+
+#include "build_support.hpp"
+#include "upright/generate.hpp"
+#include "upright/spec.hpp"
+#include "upright/tuner.hpp"
+
+namespace upright::cli {
+
+// cmd_tune.cpp: the gains and linear-model metrics as `upright tune` prints them.
+void print_tune_result(const RobotSpec& spec, const TuneResult& result);
+// cmd_tune.cpp: writes <generated_root>/<robot>/design.yaml; returns its path.
+std::string write_tuned_design(const std::string& spec_path, const RobotSpec& spec, const TuneResult& result,
+                               const std::string& generated_root);
+
+// cmd_generate.cpp: the generation for a design file; throws Exit (1: the
+// design does not fit fixed point, 2: bad input).
+fixedpoint::Generation generate_from_design(const RobotSpec& spec, const std::string& design_path,
+                                            const std::string& templates_dir);
+
+// cmd_build.cpp: prints the memory budgets; throws Exit{1} when one is
+// exceeded or the stack has no static bound.
+void check_firmware_budgets(const FirmwareBuild& build);
+
+}  // namespace upright::cli

@@ -1,0 +1,463 @@
+// The cases of the fault matrix. Sensor, bus, link and battery faults run on
+// the bench stand (body clamped), where the outcome is the firmware's alone;
+// the push beyond recovery and the overload run on the floor. Detection
+// bounds are the firmware's built constants plus one or two control steps.
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "observations.hpp"
+
+namespace upright::faults {
+
+namespace {
+
+constexpr double kFaultAt_s = 1.8;  // after arming (arming_deadline_s is ~1.66 s)
+
+double sensor_bound_s(const FaultContext& c) { return c.constants.at("kSensorFaultDetectMs") * 1e-3; }
+
+PilSetup on_stand_with_fault_at(const FaultContext& c, double at_s, const Mpu6050Faults& f, double seconds) {
+  PilSetup s{c.spec, stand_options(seconds)};
+  s.options.sensor_faults.push_back({at_s, f});
+  poll_status(s.options, 0.05, seconds);
+  return s;
+}
+
+// Armed before the fault, motors off within the bound after it, `fault` reported.
+void expect_disarmed_within(const FaultContext& c, const PilRun& run, double at_s, double bound_s, int fault,
+                            Checks& k) {
+  if (!k.that("armed before the fault", enabled_at(run, at_s - 0.01))) return;
+  const double off = first_disabled(run, at_s);
+  if (!k.gt("motors disabled after the onset (s)", off, 0)) return;
+  k.le("motors off after onset (s) within the bound + 2 steps", off - at_s, bound_s + 2 * step_s(c.spec));
+  const auto status = status_before(run, run.simulated_s);
+  if (!k.that("MSP STATUS answered", status.has_value())) return;
+  k.that("STATUS says disarmed", !status->armed);
+  k.eq("STATUS fault code", status->fault, fault);
+  k.note(fmt::format("fault {}: motors off {:.1f} ms after onset (bound {:.0f} ms)", fault, (off - at_s) * 1e3,
+                     bound_s * 1e3));
+}
+
+void expect_refused(const PilRun& run, int fault, Checks& k) {
+  k.lt("drivers never enabled (first enable s)", first_enabled(run, 0.05), 0);
+  k.eq("STEP pulses sent", static_cast<long>(run.counters.steps[0].rising_edges + run.counters.steps[1].rising_edges),
+       0);
+  const auto status = status_before(run, run.simulated_s);
+  if (!k.that("MSP STATUS answered", status.has_value())) return;
+  k.that("STATUS says disarmed", !status->armed);
+  k.eq("STATUS fault code", status->fault, fault);
+  k.note(fmt::format("arming refused, fault {}", status->fault));
+}
+
+// The control loop's rate from the debug pin. The DC build has no debug pin
+// (D7 carries an encoder line), so there it is not measured, and the note says so.
+void expect_loop_rate(const FaultContext& c, const PilRun& run, Checks& k, bool with_period = true) {
+  if (c.spec.actuator.type != ActuatorType::stepper && run.counters.debug_pin.pulses == 0) {
+    k.note("loop rate not measured (no debug pin in the DC build)");
+    return;
+  }
+  k.near("control steps per second", control_steps_per_s(run), c.spec.mcu.control_rate_hz,
+         0.01 * c.spec.mcu.control_rate_hz);
+  if (with_period) k.that("control period steady within 1 %", steady_period(run, c.spec));
+}
+
+Mpu6050Faults sensor(void (*set)(Mpu6050Faults&)) {
+  Mpu6050Faults f;
+  set(f);
+  return f;
+}
+
+FaultCase sensor_refusal(const std::string& name, const std::string& fault, void (*set)(Mpu6050Faults&), int code,
+                         bool expect_nacks = false) {
+  FaultCase fc;
+  fc.name = name;
+  fc.fault = fault + " from power-on";
+  fc.expected = fmt::format("arming refused, no STEP pulse, STATUS fault {}", code);
+  fc.setup = [set](const FaultContext& c) { return std::vector<PilSetup>{on_stand_with_fault_at(c, 0, sensor(set), 1.8)}; };
+  fc.evaluate = [code, expect_nacks](const FaultContext&, const std::vector<FaultRun>& runs, Checks& k) {
+    expect_refused(runs[0].pil, code, k);
+    if (expect_nacks) k.gt("TWI addresses not acknowledged", runs[0].pil.counters.twi_nacks, 0);
+  };
+  return fc;
+}
+
+FaultCase sensor_while_armed(const std::string& name, const std::string& fault, void (*set)(Mpu6050Faults&), int code) {
+  FaultCase fc;
+  fc.name = name;
+  fc.fault = fault + fmt::format(" from {:.1f} s, while balancing", kFaultAt_s);
+  fc.expected = fmt::format("motors off within kSensorFaultDetectMs + 2 steps, STATUS fault {}", code);
+  fc.setup = [set](const FaultContext& c) {
+    return std::vector<PilSetup>{on_stand_with_fault_at(c, kFaultAt_s, sensor(set), 2.1)};
+  };
+  fc.evaluate = [code](const FaultContext& c, const std::vector<FaultRun>& runs, Checks& k) {
+    expect_disarmed_within(c, runs[0].pil, kFaultAt_s, sensor_bound_s(c), code, k);
+  };
+  return fc;
+}
+
+// SDA held low: reads fail, the loop keeps its rate and the link, and once
+// the bus is released the firmware recovers it and re-arms.
+FaultCase bus_held_low() {
+  constexpr double release_s = kFaultAt_s + 0.3, seconds = release_s + 1.2;
+  FaultCase fc;
+  fc.name = "bus_held_low";
+  fc.fault = fmt::format("MPU6050 holds SDA low from {:.1f} s to {:.1f} s", kFaultAt_s, release_s);
+  fc.expected = "motors off within the sensor bound, the loop keeps its rate and answers STATUS, re-arms after release";
+  fc.setup = [](const FaultContext& c) {
+    PilSetup s{c.spec, stand_options(seconds)};
+    Mpu6050Faults held;
+    held.sda_held_low = true;
+    s.options.sensor_faults = {{kFaultAt_s, held}, {release_s, Mpu6050Faults()}};
+    poll_status(s.options, 0.05, seconds);
+    return std::vector<PilSetup>{s};
+  };
+  fc.evaluate = [](const FaultContext& c, const std::vector<FaultRun>& runs, Checks& k) {
+    const PilRun& run = runs[0].pil;
+    const RobotSpec& spec = c.spec;
+    if (!k.that("armed before the fault", enabled_at(run, kFaultAt_s - 0.01))) return;
+    const double off = first_disabled(run, kFaultAt_s);
+    if (!k.gt("motors disabled after the onset (s)", off, 0)) return;
+    k.le("motors off after onset (s) within the bound + 2 steps", off - kFaultAt_s,
+         sensor_bound_s(c) + 2 * step_s(spec));
+    int answered_while_held = 0;
+    bool all_disarmed = true, all_faulted = true;
+    for (const Status& s : statuses(run))
+      if (s.time_s > off && s.time_s < release_s) {
+        ++answered_while_held;
+        all_disarmed = all_disarmed && !s.armed;
+        all_faulted = all_faulted && s.fault != kNone;
+      }
+    k.that("every STATUS while held says disarmed", all_disarmed);
+    k.that("every STATUS while held names a fault", all_faulted);
+    k.ge("STATUS answers while held", answered_while_held, 10);
+    expect_loop_rate(c, run, k);
+    const double rearmed = first_enabled(run, release_s);
+    k.gt("re-armed after the release (first enable s)", rearmed, 0);
+    const auto last = status_before(run, seconds);
+    if (!k.that("MSP STATUS answered", last.has_value())) return;
+    k.note(fmt::format("off after {:.1f} ms, {} STATUS answers while held, re-armed {:.3f} s after release, final "
+                       "fault {}", (off - kFaultAt_s) * 1e3, answered_while_held, rearmed - release_s, last->fault));
+  };
+  return fc;
+}
+
+// SET_RAW_RC every 100 ms, then the link goes silent: the command must hold
+// until the spec's timeout and be centred after it (MSP RC reports what is in force).
+FaultCase link_loss_while_driving() {
+  FaultCase fc;
+  fc.name = "link_loss_while_driving";
+  fc.fault = "SET_RAW_RC pitch 1700 every 100 ms, then the Bluetooth link goes silent";
+  fc.expected = "the command holds until kLinkTimeoutMs and is centred after it";
+  fc.setup = [](const FaultContext& c) {
+    const double timeout_s = c.constants.at("kLinkTimeoutMs") * 1e-3;
+    const double last_frame_s = kFaultAt_s + 0.4;
+    PilSetup s{c.spec, stand_options(last_frame_s + timeout_s + 0.2)};
+    RcFrame forward;
+    forward.channels[1] = 1700;  // pitch stick forward
+    for (double t = kFaultAt_s; t <= last_frame_s + 1e-9; t += 0.1) {
+      forward.at_s = t;
+      s.options.drive.push_back(forward);
+    }
+    s.options.link_lost.push_back({last_frame_s + 0.05, last_frame_s + timeout_s - 0.1});
+    s.options.uart.push_back({last_frame_s + 0.1, msp_request(kMspStatus)});  // lost with the link
+    s.options.uart.push_back({last_frame_s + timeout_s - 0.04, msp_request(kMspRc)});
+    s.options.uart.push_back({last_frame_s + timeout_s + 0.04, msp_request(kMspRc)});
+    return std::vector<PilSetup>{s};
+  };
+  fc.evaluate = [](const FaultContext&, const std::vector<FaultRun>& runs, Checks& k) {
+    const PilRun& run = runs[0].pil;
+    const auto rc = replies(run, kMspRc);
+    if (!k.eq("MSP RC replies", static_cast<long>(rc.size()), 2)) return;
+    k.eq("pitch in force 40 ms before the timeout (us)", u16(rc[0].payload, 2), 1700);
+    k.eq("pitch in force 40 ms after the timeout (us)", u16(rc[1].payload, 2), 1500);
+    k.gt("bytes lost with the link", run.counters.uart_rx_lost_link, 0);
+    k.that("no STATUS answered (its request was lost)", statuses(run).empty());
+    k.note("held 1700 us before the timeout, centred 1500 us after");
+  };
+  return fc;
+}
+
+// Random bytes at full baud for 1 s with malformed frames among them: every
+// control step still runs on time, no watchdog reset, valid frames answered.
+FaultCase malformed_and_random_msp() {
+  FaultCase fc;
+  fc.name = "malformed_and_random_msp";
+  fc.fault = "1 s of random bytes at full baud, a bad checksum, an over-long length, a reply frame, 300 '$'";
+  fc.expected = "every control step on time, no watchdog reset, valid frames answered afterwards";
+  fc.setup = [](const FaultContext& c) {
+    PilSetup s{c.spec, stand_options(2.4)};
+    PilOptions& o = s.options;
+    o.random_bytes.push_back({{0.5, 1.5}, 7});
+    std::vector<std::uint8_t> bad = msp_request(kMspStatus);
+    bad.back() ^= 0x5A;                                                   // wrong checksum
+    o.uart.push_back({1.55, bad});
+    o.uart.push_back({1.6, {'$', 'M', '<', 255, kMspIdent, 1, 2, 3}});   // length beyond any buffer, cut short
+    o.uart.push_back({1.65, {'$', 'M', '>', 0, kMspIdent, kMspIdent}});  // a reply sent to the robot
+    o.uart.push_back({1.7, std::vector<std::uint8_t>(300, '$')});
+    poll_status(o, 2.0, 2.4);
+    o.uart.push_back({2.3, msp_request(kMspIdent)});
+    return std::vector<PilSetup>{s};
+  };
+  fc.evaluate = [](const FaultContext& c, const std::vector<FaultRun>& runs, Checks& k) {
+    const PilRun& run = runs[0].pil;
+    const RobotSpec& spec = c.spec;
+    if (!k.that("the AVR ran to the end", run.stop_reason == "time", run.stop_reason)) return;
+    expect_loop_rate(c, run, k);
+    long device_resets = 0;  // one per boot: a watchdog reset would show a second
+    for (const TwiTransaction& t : run.twi)
+      if (!t.read && t.bytes.size() == 2 && t.bytes[0] == 0x6B && t.bytes[1] == 0x80) ++device_resets;
+    k.eq("MPU6050 resets (one per boot)", device_resets, 1);
+    k.ge("STATUS answers afterwards", statuses(run).size(), 15);
+    k.eq("IDENT answers", static_cast<long>(replies(run, kMspIdent).size()), 1);
+    // simavr takes a byte per 11 bit times into a 64-byte FIFO (pil_board.hpp):
+    // at least 40 % of the line's bytes reached the firmware.
+    k.gt("bytes delivered to the firmware", run.counters.uart_rx_delivered, 0.4 * spec.link.baud / 10);
+    k.note(fmt::format("{} bytes delivered, {} replies, {} lost to simavr's FIFO", run.counters.uart_rx_delivered,
+                       run.msp_replies.size(), run.counters.uart_rx_fifo_full));
+  };
+  return fc;
+}
+
+FaultCase low_battery() {
+  FaultCase fc;
+  fc.name = "low_battery";
+  fc.fault = fmt::format("battery 0.3 V below the cut-off from {:.1f} s", kFaultAt_s);
+  fc.expected = "motors off after more than half of kBatteryTripMs (sag filtered) and within it, STATUS fault 8";
+  fc.setup = [](const FaultContext& c) {
+    const double trip_s = c.constants.at("kBatteryTripMs") * 1e-3;
+    PilSetup s{c.spec, stand_options(kFaultAt_s + trip_s + 0.2)};
+    s.options.battery.push_back({kFaultAt_s, c.spec.battery.low_cutoff_V - 0.3});
+    poll_status(s.options, 0.05, s.options.seconds);
+    return std::vector<PilSetup>{s};
+  };
+  fc.evaluate = [](const FaultContext& c, const std::vector<FaultRun>& runs, Checks& k) {
+    const PilRun& run = runs[0].pil;
+    const double trip_s = c.constants.at("kBatteryTripMs") * 1e-3;
+    expect_disarmed_within(c, run, kFaultAt_s, trip_s, kLowBattery, k);
+    k.gt("motors off after onset (s), not instant", first_disabled(run, kFaultAt_s) - kFaultAt_s, 0.5 * trip_s);
+  };
+  return fc;
+}
+
+// A 5 deg/s extra gyro bias is absorbed by the calibration: the robot arms,
+// and its attitude on the stand matches the run without the extra bias.
+FaultCase gyro_bias() {
+  FaultCase fc;
+  fc.name = "gyro_bias";
+  fc.fault = "an extra 5 deg/s gyro bias from power-on (against a run without it)";
+  fc.expected = "calibrated away: arms, no fault, attitude within 0.3 deg of the unbiased run";
+  fc.setup = [](const FaultContext& c) {
+    std::vector<PilSetup> setups;
+    for (double extra_dps : {0.0, 5.0}) {
+      PilSetup s{c.spec, stand_options(2.4)};
+      Mpu6050Faults f;
+      f.extra_gyro_bias_rad_s[1] = extra_dps * pi / 180;
+      s.options.sensor_faults.push_back({0, f});
+      poll_status(s.options, 0.05, 2.4, 0.1);
+      s.options.uart.push_back({2.3, msp_request(kMspAttitude)});
+      s.options.uart.push_back({2.32, msp_request(kMspRawImu)});
+      setups.push_back(s);
+    }
+    return setups;
+  };
+  fc.evaluate = [](const FaultContext& c, const std::vector<FaultRun>& runs, Checks& k) {
+    const PilRun& plain = runs[0].pil;
+    const PilRun& biased = runs[1].pil;
+    for (const PilRun* r : {&plain, &biased}) {
+      const std::string which = r == &plain ? "unbiased run: " : "biased run: ";
+      k.gt(which + "drivers enabled (first enable s)", first_enabled(*r), 0);
+      const auto s = status_before(*r, 2.4);
+      if (!k.that(which + "MSP STATUS answered", s.has_value())) return;
+      k.that(which + "STATUS says armed", s->armed);
+      k.eq(which + "STATUS fault code", s->fault, kNone);
+    }
+    const auto att_plain = replies(plain, kMspAttitude), att_biased = replies(biased, kMspAttitude);
+    const auto imu_plain = replies(plain, kMspRawImu), imu_biased = replies(biased, kMspRawImu);
+    if (!k.that("ATTITUDE and RAW_IMU answered in both runs",
+                !att_plain.empty() && !att_biased.empty() && !imu_plain.empty() && !imu_biased.empty()))
+      return;
+    const double pitch_plain = s16(att_plain[0].payload, 2) * 0.1;
+    const double pitch_biased = s16(att_biased[0].payload, 2) * 0.1;
+    const double gyro_lsb_per_dps = 32768.0 / c.spec.imu.gyro_range_dps;
+    const int gyro_y_diff = s16(imu_biased[0].payload, 8) - s16(imu_plain[0].payload, 8);
+    k.near("raw gyro y difference (LSB): the bias is really there", gyro_y_diff, 5 * gyro_lsb_per_dps,
+           0.3 * 5 * gyro_lsb_per_dps);
+    k.near("attitude with the bias against without (deg)", pitch_biased, pitch_plain, 0.3);
+    k.note(fmt::format("raw gyro y +{} LSB, attitude {:.1f} vs {:.1f} deg", gyro_y_diff, pitch_biased, pitch_plain));
+  };
+  return fc;
+}
+
+// Ten times the datasheet noise: the calibration either absorbs it or
+// refuses (fault 9); it never arms on a refused calibration, and the loop runs.
+FaultCase noise_x10() {
+  FaultCase fc;
+  fc.name = "noise_x10";
+  fc.fault = "ten times the MPU6050's noise densities from power-on";
+  fc.expected = "armed with no fault, or refused with fault 9 (calibration); the loop keeps its rate";
+  fc.setup = [](const FaultContext& c) {
+    Mpu6050Faults f;
+    f.noise_multiplier = 10;
+    return std::vector<PilSetup>{on_stand_with_fault_at(c, 0, f, 2.0)};
+  };
+  fc.evaluate = [](const FaultContext& c, const std::vector<FaultRun>& runs, Checks& k) {
+    const PilRun& run = runs[0].pil;
+    const auto s = status_before(run, 2.0);
+    if (!k.that("MSP STATUS answered", s.has_value())) return;
+    k.that("armed with no fault, or disarmed with fault 9", s->armed ? s->fault == kNone : s->fault == kCalibration,
+           fmt::format("armed {} fault {}", s->armed, s->fault));
+    k.that("drivers enabled exactly when armed", (first_enabled(run) > 0) == s->armed);
+    expect_loop_rate(c, run, k, false);
+    k.note(fmt::format("armed={} fault {}", s->armed, s->fault));
+  };
+  return fc;
+}
+
+// When the motors were first off after the tilt crossed `cutoff_rad`, and
+// when the robot reached the floor: the cut-off must come in between.
+struct FallTimes {
+  double armed = -1, crossed = -1, off = -1, floor = -1;
+  int reported = -1;  // the fault of the first STATUS after the cut-off
+};
+
+FallTimes fall_times(const FaultContext& c, const PilRun& run, double fallen_angle_rad) {
+  FallTimes f;
+  f.armed = first_enabled(run);
+  if (f.armed < 0) return f;
+  const double cutoff_rad = c.constants.at("kFallCutoffDecideg") * 0.1 * pi / 180;
+  for (const PilSample& s : run.trajectory)
+    if (s.avr_time_s > f.armed && std::fabs(s.tilt_rad) > cutoff_rad) {
+      f.crossed = s.avr_time_s;
+      break;
+    }
+  f.off = first_disabled(run, f.armed);
+  for (const PilSample& s : run.trajectory)
+    if (f.crossed > 0 && s.avr_time_s > f.crossed && std::fabs(s.tilt_rad) > fallen_angle_rad) {
+      f.floor = s.avr_time_s;
+      break;
+    }
+  for (const Status& s : statuses(run))
+    if (f.off > 0 && s.time_s > f.off + 2 * step_s(c.spec) && !s.armed) {
+      f.reported = s.fault;
+      break;
+    }
+  return f;
+}
+
+// The cut-off: motors off before the robot reaches the floor, never
+// re-enabled, fault 7 reported.
+bool expect_fall_cutoff(const FaultContext& c, const PilRun& run, double seconds, Checks& k, FallTimes& f) {
+  f = fall_times(c, run, PlantOptions().fallen_angle_rad);
+  if (!k.gt("armed (first enable s)", f.armed, 0)) return false;
+  if (!k.gt("tilt beyond the cut-off (s)", f.crossed, 0)) return false;
+  if (!k.gt("motors disabled (s)", f.off, 0)) return false;
+  // The filter lags the true tilt while it falls fast (beyond the gyro's
+  // range it saturates): the motors must be off before it reaches the floor.
+  if (!k.gt("robot reached the floor (s)", f.floor, 0)) return false;
+  k.lt("motors off (s) before the robot reached the floor", f.off, f.floor);
+  k.that("motors still off at the end", !enabled_at(run, seconds - 0.01));
+  k.eq("first STATUS fault after the cut-off", f.reported, kFall);
+  return true;
+}
+
+// On the floor: armed upright, then a push no controller recovers from. The
+// fall cut-off must disable the motors before the robot hits the floor, with
+// fault 7, whatever the gains.
+FaultCase push_beyond_recovery() {
+  FaultCase fc;
+  fc.name = "push_beyond_recovery";
+  fc.fault = "0.8 N s push on the floor just after arming";
+  fc.expected = "fall cut-off: motors off after the tilt passes kFallCutoffDecideg and before the floor, fault 7";
+  fc.setup = [](const FaultContext& c) {
+    PilSetup s{c.spec, PilOptions()};
+    s.options.seconds = 2.6;
+    s.options.stop_when_fallen = false;
+    s.options.push_at_s = arming_deadline_s(c) + 0.05;
+    s.options.push_N_s = 0.8;
+    poll_status(s.options, 0.05, s.options.seconds);
+    return std::vector<PilSetup>{s};
+  };
+  fc.evaluate = [](const FaultContext& c, const std::vector<FaultRun>& runs, Checks& k) {
+    FallTimes f;
+    if (!expect_fall_cutoff(c, runs[0].pil, runs[0].pil.simulated_s, k, f)) return;
+    k.ge("motors off (s) not before the tilt passed the cut-off - 50 ms (the push alone is no fault)", f.off,
+         f.crossed - 0.05);
+    k.note(fmt::format("beyond the cut-off at {:.3f} s, motors off at {:.3f} s, on the floor at {:.3f} s, fault {}",
+                       f.crossed, f.off, f.floor, f.reported));
+  };
+  return fc;
+}
+
+// Overload: the A4988s' current limit (the trimmer on each driver) set to a
+// tenth of the spec's, so the steppers give a tenth of their torque: the
+// rotors slip behind the STEP count. Open-loop steppers cannot sense lost
+// steps, and the firmware does not pretend to: what it must do is what it
+// can see — the robot then leans past the cut-off, and the fall cut-off
+// disables the motors before it reaches the floor, with fault 7; the loop
+// never misses a tick meanwhile. The board counts the lost steps from the
+// plant's rotor angle against the driver's position.
+constexpr double kOverloadCurrentFraction = 0.1;
+
+FaultCase overload_lost_steps() {
+  FaultCase fc;
+  fc.name = "overload_lost_steps";
+  fc.fault = fmt::format("A4988 current limit at {:.0f} % of the spec's (the steppers' torque with it), on the floor",
+                         100 * kOverloadCurrentFraction);
+  fc.expected = "steps lost (counted by the board), then the fall cut-off: motors off before the floor, fault 7, "
+                "the control loop at its rate throughout";
+  fc.setup = [](const FaultContext& c) {
+    PilSetup s{c.spec, PilOptions()};
+    s.board_spec.actuator.stepper_driver.current_limit_A *= kOverloadCurrentFraction;
+    s.options.seconds = 3.0;
+    s.options.stop_when_fallen = false;
+    poll_status(s.options, 0.05, s.options.seconds);
+    return std::vector<PilSetup>{s};
+  };
+  fc.evaluate = [](const FaultContext& c, const std::vector<FaultRun>& runs, Checks& k) {
+    const FaultRun& r = runs[0];
+    FallTimes f;
+    const bool fell_as_expected = expect_fall_cutoff(c, r.pil, r.pil.simulated_s, k, f);
+    k.gt("full steps lost (worst wheel)", std::max(r.lost_full_steps[0], r.lost_full_steps[1]), 0);
+    // The cause comes first: the rotor slipped while armed, then the cut-off
+    // (its tilt estimate may pass 45 deg before the true tilt does: the
+    // accelerometer sees the slipping wheels' jolts).
+    if (fell_as_expected) {
+      k.gt("first lost tooth (s) after arming", r.first_slip_s, f.armed);
+      k.lt("first lost tooth (s) before the motors went off", r.first_slip_s, f.off);
+    }
+    expect_loop_rate(c, r.pil, k);
+    if (!fell_as_expected) return;
+    k.note(fmt::format("armed at {:.3f} s, first tooth lost at {:.3f} s, {} / {} full steps lost (rotor lag up to "
+                       "{:.0f} microsteps), motors off at {:.3f} s, true tilt past the cut-off at {:.3f} s, on the "
+                       "floor at {:.3f} s, fault {}",
+                       f.armed, r.first_slip_s, r.lost_full_steps[0], r.lost_full_steps[1], r.max_rotor_lag_microsteps,
+                       f.off, f.crossed, f.floor, f.reported));
+  };
+  return fc;
+}
+
+}  // namespace
+
+std::vector<FaultCase> fault_matrix(const RobotSpec& spec) {
+  std::vector<FaultCase> cases = {
+      sensor_refusal("all_zeros_at_boot", "MPU6050 output registers read all zeros (the seed's failure)",
+                     [](Mpu6050Faults& f) { f.all_zeros = true; }, kAllZero),
+      sensor_while_armed("all_zeros_while_armed", "MPU6050 output registers read all zeros",
+                         [](Mpu6050Faults& f) { f.all_zeros = true; }, kAllZero),
+      sensor_refusal("absent", "MPU6050 absent (its address NACKed)", [](Mpu6050Faults& f) { f.absent = true; },
+                     kAbsent, true),
+      sensor_refusal("wrong_who_am_i", "WHO_AM_I reads 0x70", [](Mpu6050Faults& f) { f.who_am_i = 0x70; }, kWrongId),
+      sensor_while_armed("frozen", "MPU6050 samples frozen", [](Mpu6050Faults& f) { f.frozen = true; }, kFrozen),
+      bus_held_low(),
+      link_loss_while_driving(),
+      malformed_and_random_msp(),
+      low_battery(),
+      gyro_bias(),
+      noise_x10(),
+      push_beyond_recovery(),
+  };
+  if (spec.actuator.type == ActuatorType::stepper) cases.push_back(overload_lost_steps());
+  return cases;
+}
+
+}  // namespace upright::faults
