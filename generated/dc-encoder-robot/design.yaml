@@ -35,4 +35,3 @@ metrics:
   noise_rms_step_rate_hz: 0
   objective: 0
   iterations: 0
-  tuning_time_s: 0

@@ -51,4 +51,3 @@ metrics:
   noise_rms_step_rate_hz: 13.504704175176295
   objective: 12.328321835210414
   iterations: 160
-  tuning_time_s: 19.446305325

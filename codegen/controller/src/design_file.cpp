@@ -58,7 +58,8 @@ void emit_metrics(YAML::Emitter& out, const TuneMetrics& m) {
   emit(out, "noise_rms_step_rate_hz", m.noise_rms_step_rate_hz);
   emit(out, "objective", m.objective);
   out << YAML::Key << "iterations" << YAML::Value << m.iterations;
-  emit(out, "tuning_time_s", m.tuning_time_s);
+  // No tuning time: the file (and the hashes of the code generated from it)
+  // must be the same for the same spec; `upright tune` prints the time.
   out << YAML::EndMap;
 }
 
@@ -104,7 +105,6 @@ TuneMetrics read_metrics(yaml::Mapping m) {
   t.noise_rms_step_rate_hz = m.number("noise_rms_step_rate_hz", si);
   t.objective = m.number("objective", si);
   t.iterations = m.integer("iterations");
-  t.tuning_time_s = m.number("tuning_time_s", si);
   return t;
 }
 

@@ -34,8 +34,8 @@ void expect_disarmed_within(const FaultContext& c, const PilRun& run, double at_
   if (!k.that("MSP STATUS answered", status.has_value())) return;
   k.that("STATUS says disarmed", !status->armed);
   k.eq("STATUS fault code", status->fault, fault);
-  k.note(fmt::format("fault {}: motors off {:.1f} ms after onset (bound {:.0f} ms)", fault, (off - at_s) * 1e3,
-                     bound_s * 1e3));
+  k.note(fmt::format("fault {}: motors off {:.1f} ms after onset (bound {:.0f} ms + 2 steps)", fault,
+                     (off - at_s) * 1e3, bound_s * 1e3));
 }
 
 void expect_refused(const PilRun& run, int fault, Checks& k) {
