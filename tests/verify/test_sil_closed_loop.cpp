@@ -1,6 +1,6 @@
-// SIL closed loop: the generated code in the MIL loop stays within the spec's
-// tilt tolerance of the reference controller over the first second of the
-// initial-tilt scenario (when the committed gains balance the robot at all).
+// SIL closed loop: the generated code in the MIL loop meets the spec's
+// requirements and stays within the spec's tilt tolerance of the reference
+// controller over the whole initial-tilt scenario.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,17 +16,14 @@ using namespace upright::verify;
 
 TEST(SilClosedLoop, TiltWithinToleranceOfMil) {
   const auto r = test::seed_robot();
-  Scenario sc = test::scenario(r.spec, "initial_tilt_10deg");
-  sc.duration_s = 1.0;
+  const Scenario& sc = test::scenario(r.spec, "initial_tilt_10deg");
   ReferenceLoopController reference(r.design);
   const MilRun mil = run_mil(r.spec, sc, reference);
-  if (mil.metrics.fell) {
-    std::cout << "the committed gains make the robot fall in MIL at " << mil.metrics.fell_at_s
-              << " s: no stable loop to compare SIL against\n";
-    GTEST_SKIP() << "committed gains fall in MIL at " << mil.metrics.fell_at_s << " s";
-  }
+  ASSERT_FALSE(mil.metrics.fell) << "the committed design falls in MIL at " << mil.metrics.fell_at_s << " s";
   const auto sil_controller = sil_controller_factory(r.spec, r.design)();
   const MilRun sil = run_mil(r.spec, sc, *sil_controller);
+  for (const RequirementCheck& check : check_requirements(sil.metrics, r.spec))
+    EXPECT_TRUE(check.passed) << check.name << ": " << check.text;
   const TiltComparison c = compare_tilt(mil, sil);
   std::cout << "max |tilt SIL - MIL| " << c.max_difference_rad * 180 / pi << " deg at " << c.at_s
             << " s, tolerance " << r.spec.requirements.sil_tilt_tolerance_rad * 180 / pi << " deg\n";
