@@ -96,12 +96,11 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
               worst * 180 / pi, worst_at, spec.requirements.sil_tilt_tolerance_rad * 180 / pi, mil.metrics.fell);
   EXPECT_FALSE(mil.metrics.fell);
   // NOT YET the spec's tolerance (sil_tilt_tolerance_deg, 0.2 deg): with the
-  // tuned design PIL and MIL part by 2.3 deg in the first 0.15 s from 10 deg
-  // (MIL undershoots to -2.4 deg, PIL to -1.1 deg), then both settle within
-  // 0.34 s. The bound holds what is measured so that a regression shows;
-  // the cause (step-rate path between the generated output and the counted
-  // pulses is the first suspect) is open in issue 7.
-  EXPECT_LE(worst, 3.0 * pi / 180);
+  // tuned design PIL and MIL part by 0.48 deg around 0.1 s from 10 deg, PIL's
+  // wheels moving about one control period earlier than MIL's, then both
+  // settle. The bound holds what is measured (with a little room) so that a
+  // regression shows; the cause is open in issue 7.
+  EXPECT_LE(worst, 0.7 * pi / 180);
 }
 
 }  // namespace
