@@ -16,7 +16,7 @@ set_property(GLOBAL PROPERTY upright_pil_seed_elf ${_seed_elf})
 foreach(_suite firmware faults held_start equivalence live_tuning)
   add_executable(upright_pil_${_suite}_tests test_pil_${_suite}.cpp)
   add_dependencies(upright_pil_${_suite}_tests upright_pil_seed_firmware)
-  target_link_libraries(upright_pil_${_suite}_tests PRIVATE upright_board upright_spec GTest::gtest_main)
+  target_link_libraries(upright_pil_${_suite}_tests PRIVATE upright_board upright_faults upright_spec GTest::gtest_main)
   target_compile_definitions(upright_pil_${_suite}_tests PRIVATE
     UPRIGHT_SEED_SPEC="${PROJECT_SOURCE_DIR}/models/seed-robot.yaml"
     UPRIGHT_SEED_FIRMWARE="${_seed_elf}"
@@ -27,7 +27,6 @@ endforeach()
 # The held start against MIL, and the bit-exact check against the host build.
 target_link_libraries(upright_pil_held_start_tests PRIVATE upright_verify)
 target_link_libraries(upright_pil_equivalence_tests PRIVATE upright_verify upright_sil_generated)
-target_link_libraries(upright_pil_faults_tests PRIVATE upright_faults)
 gtest_discover_tests(upright_pil_firmware_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 gtest_discover_tests(upright_pil_held_start_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 gtest_discover_tests(upright_pil_equivalence_tests PROPERTIES LABELS "pil" TIMEOUT 120)

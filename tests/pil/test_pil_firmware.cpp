@@ -141,7 +141,9 @@ TEST(PilFirmware, ArmsOnTheFloorAndReportsTheClosedLoop) {
               "final status armed=%d fault %d; PIL speed %.2f x real time\n",
               armed_at, max_tilt * 180 / pi, run.fallen, status->armed, status->fault, run.speed_ratio);
   // Fallen (the plant's 80 deg) while the drivers still run would be a cut-off failure.
-  if (run.fallen) EXPECT_FALSE(enabled_at(run, run.fallen_at_s));
+  if (run.fallen) {
+    EXPECT_FALSE(enabled_at(run, run.fallen_at_s));
+  }
 }
 
 }  // namespace

@@ -64,8 +64,11 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
   EXPECT_GT(pil.released_at_s, earliest_enable_s(spec) - 0.02);
   EXPECT_LT(pil.released_at_s, arming_deadline_s(spec));
   EXPECT_NEAR(first_enabled(pil), pil.released_at_s, 1.5e-3);
-  for (const PilSample& s : pil.trajectory)
-    if (s.held) ASSERT_NEAR(s.tilt_rad, scenario.initial_tilt_rad, 1e-12) << "the hand moved at " << s.avr_time_s;
+  for (const PilSample& s : pil.trajectory) {
+    if (s.held) {
+      ASSERT_NEAR(s.tilt_rad, scenario.initial_tilt_rad, 1e-12) << "the hand moved at " << s.avr_time_s;
+    }
+  }
 
   // On its own it balances: never beyond the start, inside the band at the end.
   const double band = spec.requirements.settling_band_rad;

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "observations.hpp"
+#include "upright/pil_observations.hpp"
 
 namespace upright::faults {
 

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "observations.hpp"
+#include "upright/pil_observations.hpp"
 
 namespace upright::faults {
 

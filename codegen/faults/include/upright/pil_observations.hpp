@@ -1,5 +1,6 @@
-// What a fault case reads off a PIL run: MSP STATUS replies, when the
-// drivers were enabled, the loop's rate from the debug pin.
+// What a PIL run shows from outside the AVR: MSP STATUS replies, when the
+// drivers were enabled, the loop's rate from the debug pin. Read by the
+// fault matrix and by the PIL tests.
 #pragma once
 
 #include <cstdint>
