@@ -29,6 +29,7 @@
 #include "pil_level.hpp"
 #include "upright/controller_harness.hpp"
 #include "upright/pil_board.hpp"
+#include "upright/pil_vectors.hpp"
 #include "upright/sil.hpp"
 #include "upright/sil_closed_loop.hpp"
 #include "upright/spec_loader.hpp"
@@ -228,27 +229,6 @@ void run_pil_command(const PilCliOptions& c) {
   }
 }
 
-HarnessInputs harness_inputs(const ControllerInputs& in) {
-  HarnessInputs h;
-  h.accel_x = in.accel_x;
-  h.accel_z = in.accel_z;
-  h.gyro_y = in.gyro_y;
-  h.wheel_counts_left = in.wheel_counts_left;
-  h.wheel_counts_right = in.wheel_counts_right;
-  h.speed_command_mm_s = in.speed_command_mm_s;
-  h.turn_command_dps = in.turn_command_dps;
-  h.command_received = in.command_received;
-  return h;
-}
-
-HarnessRun harness_run(const fixedpoint::SilRun& run) {
-  HarnessRun h;
-  h.kind = run.kind;
-  h.gyro_bias_q8 = run.gyro_bias_q8;
-  for (const ControllerInputs& in : run.steps) h.steps.push_back(harness_inputs(in));
-  return h;
-}
-
 }  // namespace
 
 bool verify_pil_level(const std::string& spec_path, const RobotSpec& spec, const ControllerDesign& design,
@@ -260,41 +240,21 @@ bool verify_pil_level(const std::string& spec_path, const RobotSpec& spec, const
   std::size_t recorded = 0;
   for (const fixedpoint::SilRun& r : verify::recorded_sil_runs(nominal)) {
     if (recorded >= samples) break;
-    HarnessRun h = harness_run(r);
+    HarnessRun h = verify::harness_run(r);
     if (h.steps.size() > samples - recorded) h.steps.resize(samples - recorded);
     recorded += h.steps.size();
     runs.push_back(std::move(h));
   }
   if (recorded < samples)
-    for (const fixedpoint::SilRun& r : fixedpoint::make_sil_runs(design, samples - recorded, 42)) runs.push_back(harness_run(r));
+    for (const fixedpoint::SilRun& r : fixedpoint::make_sil_runs(design, samples - recorded, 42))
+      runs.push_back(verify::harness_run(r));
 
   std::cerr << fmt::format("pil: building the firmware and the controller harness for {}\n", spec.name);
   const FirmwareBuild build = build_firmware(spec_path, "", "", UPRIGHT_TEMPLATES_DIR);
   const std::string elf = (std::filesystem::path(build.elf).parent_path() / "upright_controller_harness.elf").string();
   std::shared_ptr<fixedpoint::GeneratedController> generated = fixedpoint::make_generated_controller(spec.name);
   if (!generated) throw Exit{2, "upright verify: " + spec.name + ": its generated controller is not built into this binary"};
-  const bool stepper = spec.actuator.type == ActuatorType::stepper;
-  HostController host;
-  host.reset = [generated](std::int32_t bias) { generated->reset(bias); };
-  host.step = [generated, stepper](const HarnessInputs& in) {
-    ControllerInputs c;
-    c.accel_x = in.accel_x;
-    c.accel_z = in.accel_z;
-    c.gyro_y = in.gyro_y;
-    c.wheel_counts_left = in.wheel_counts_left;
-    c.wheel_counts_right = in.wheel_counts_right;
-    c.speed_command_mm_s = in.speed_command_mm_s;
-    c.turn_command_dps = in.turn_command_dps;
-    c.command_received = in.command_received;
-    const fixedpoint::RawOutputs r = generated->step(c);
-    HarnessOutputs o;
-    o.left = stepper ? r.step_rate_left : r.duty_left;
-    o.right = stepper ? r.step_rate_right : r.duty_right;
-    o.tilt = r.tilt;
-    o.tilt_setpoint = r.tilt_setpoint;
-    o.motors_enabled = r.motors_enabled;
-    return o;
-  };
+  const HostController host = verify::host_controller(generated, spec.actuator.type);
   std::cerr << fmt::format("pil: {} samples ({} recorded in the nominal MIL runs, {} random and extreme) on {}\n",
                            samples, recorded, samples - recorded, elf);
   ControllerHarness avr(elf, spec.mcu.clock_hz);

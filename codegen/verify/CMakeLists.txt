@@ -1,11 +1,12 @@
 # Verification runners: MIL (nonlinear plant + MPU6050 model + reference
 # controller), the requirements table, and the SIL closed loop (the generated
-# code in the same loop). Link upright_sil_generated as well to reach the
+# code in the same loop), and the host side of the PIL bit-exact check. Link upright_sil_generated as well to reach the
 # generated controllers.
 add_library(upright_verify
   src/mil.cpp
   src/verify.cpp
-  src/sil_closed_loop.cpp)
+  src/sil_closed_loop.cpp
+  src/pil_vectors.cpp)
 target_include_directories(upright_verify PUBLIC include)
 target_link_libraries(upright_verify PUBLIC upright_plant upright_sensors upright_controller upright_tuner
-  upright_fixedpoint PRIVATE fmt::fmt)
+  upright_fixedpoint upright_board PRIVATE fmt::fmt)
