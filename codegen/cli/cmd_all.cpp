@@ -205,10 +205,8 @@ void Pipeline::sil_stage() {
   std::vector<std::string> failures;
   // (a) open loop: random/extreme inputs and the MIL runs' recorded inputs.
   auto generated = fixedpoint::make_generated_controller(spec_.name);
-  std::vector<fixedpoint::SilRun> runs = fixedpoint::make_sil_runs(design_, 120000, 42);
-  const std::vector<fixedpoint::SilRun> recorded = verify::recorded_sil_runs(mil_);
-  runs.insert(runs.end(), recorded.begin(), recorded.end());
-  sil_report_ = fixedpoint::run_sil_open_loop(generation_.plan, design_, *generated, runs);
+  sil_report_ = fixedpoint::run_sil_open_loop(generation_.plan, design_, *generated,
+                                              verify::sil_open_loop_runs(design_, mil_));
   std::cout << sil_report_->text();
   if (!sil_report_->passed()) failures.push_back("open-loop error bounds");
   data_.fixed_point.clear();
@@ -222,14 +220,9 @@ void Pipeline::sil_stage() {
   report::add_traces(sil, "SIL", data_);
   if (!verify::all_passed(sil)) failures.push_back("SIL requirements");
   const double tolerance = spec_.requirements.sil_tilt_tolerance_rad;
-  double worst = 0;
-  bool within = sil.size() == mil_.size();
-  for (std::size_t i = 0; i < mil_.size() && i < sil.size(); ++i) {
-    const verify::TiltComparison c = verify::compare_tilt(mil_[i].run, sil[i].run);
-    worst = std::max(worst, c.max_difference_rad);
-    within = within && c.within(tolerance);
-  }
-  if (!within) failures.push_back(fmt::format("tilt against MIL ({:.4f} deg, tolerance {:.3f})", worst * 180 / pi,
+  const verify::SilAgainstMil comparison = verify::compare_with_mil(mil_, sil, tolerance);
+  const double worst = comparison.worst_rad;
+  if (!comparison.within) failures.push_back(fmt::format("tilt against MIL ({:.4f} deg, tolerance {:.3f})", worst * 180 / pi,
                                               tolerance * 180 / pi));
   data_.stages[index_ - 1].detail = fmt::format("max |tilt SIL - MIL| {:.4f} deg", worst * 180 / pi);
   if (!failures.empty()) throw Exit{1, "SIL fails: " + fmt::format("{}", fmt::join(failures, "; "))};

@@ -82,32 +82,31 @@ void check_generated_is_fresh(const RobotSpec& spec, const CascadeGains& gains, 
 bool sil_open_loop(const RobotSpec& spec, const ControllerDesign& design, const std::vector<VerifiedRun>& mil) {
   const fixedpoint::FixedPointPlan plan = fixedpoint::analyse(spec, design);
   auto generated = fixedpoint::make_generated_controller(spec.name);
-  std::vector<fixedpoint::SilRun> runs = fixedpoint::make_sil_runs(design, 120000, 42);
-  const std::vector<fixedpoint::SilRun> recorded = verify::recorded_sil_runs(mil);
+  const std::vector<fixedpoint::SilRun> runs = verify::sil_open_loop_runs(design, mil);
   size_t recorded_steps = 0;
-  for (const auto& r : recorded) recorded_steps += r.steps.size();
-  runs.insert(runs.end(), recorded.begin(), recorded.end());
-  std::cerr << fmt::format("sil: open loop on 120000 random/extreme and {} recorded MIL steps\n", recorded_steps);
+  for (const VerifiedRun& v : mil) recorded_steps += v.run.samples.size();
+  std::cerr << fmt::format("sil: open loop on {} random/extreme and {} recorded MIL steps\n", verify::kSilRandomSteps,
+                           recorded_steps);
   const fixedpoint::SilOpenLoopReport report = fixedpoint::run_sil_open_loop(plan, design, *generated, runs);
   std::cout << report.text();
   return report.passed();
 }
 
 // SIL (b): tilt of each SIL run against its MIL twin.
-bool compare_with_mil(const RobotSpec& spec, const std::vector<VerifiedRun>& mil, const std::vector<VerifiedRun>& sil) {
+bool print_comparison_with_mil(const RobotSpec& spec, const std::vector<VerifiedRun>& mil,
+                               const std::vector<VerifiedRun>& sil) {
   const double tolerance = spec.requirements.sil_tilt_tolerance_rad;
   std::cout << fmt::format("SIL closed loop against MIL: max |tilt difference| (tolerance {:.3f} deg)\n",
                            tolerance * kDeg);
-  bool ok = true;
-  for (size_t i = 0; i < mil.size() && i < sil.size(); ++i) {
-    const verify::TiltComparison c = verify::compare_tilt(mil[i].run, sil[i].run);
-    const bool within = c.within(tolerance);
-    ok = ok && within;
+  const verify::SilAgainstMil comparison = verify::compare_with_mil(mil, sil, tolerance);
+  for (size_t i = 0; i < comparison.runs.size(); ++i) {
+    const verify::TiltComparison& c = comparison.runs[i];
     std::cout << fmt::format("  {:<22} {:<40} {:>8.4f} deg at {:6.3f} s{}  {}\n", mil[i].run.scenario,
                              mil[i].run.corner, c.max_difference_rad * kDeg, c.at_s,
-                             c.same_length ? "" : " (the runs end at different instants: a fall)", within ? "PASS" : "FAIL");
+                             c.same_length ? "" : " (the runs end at different instants: a fall)",
+                             c.within(tolerance) ? "PASS" : "FAIL");
   }
-  return ok && mil.size() == sil.size();
+  return comparison.within;
 }
 
 void run_verify(const VerifyOptions& o) {
@@ -150,7 +149,7 @@ void run_verify(const VerifyOptions& o) {
     std::cout << verify::requirements_table(sil_runs, spec, "SIL");
     write_csvs(o.csv_dir, "sil", sil_runs);
     if (!verify::all_passed(sil_runs)) failures.push_back("SIL requirements");
-    if (!compare_with_mil(spec, mil, sil_runs)) failures.push_back("SIL tilt against MIL");
+    if (!print_comparison_with_mil(spec, mil, sil_runs)) failures.push_back("SIL tilt against MIL");
   }
   if (!failures.empty()) {
     std::string msg = "upright verify: " + spec.name + " fails:";

@@ -1,5 +1,7 @@
 #include "upright/sil_closed_loop.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -39,6 +41,25 @@ std::vector<fixedpoint::SilRun> recorded_sil_runs(const std::vector<VerifiedRun>
     r.steps.reserve(v.run.samples.size());
     for (const MilSample& s : v.run.samples) r.steps.push_back(s.inputs);
     out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::vector<fixedpoint::SilRun> sil_open_loop_runs(const ControllerDesign& design, const std::vector<VerifiedRun>& mil) {
+  std::vector<fixedpoint::SilRun> runs = fixedpoint::make_sil_runs(design, kSilRandomSteps, 42);
+  const std::vector<fixedpoint::SilRun> recorded = recorded_sil_runs(mil);
+  runs.insert(runs.end(), recorded.begin(), recorded.end());
+  return runs;
+}
+
+SilAgainstMil compare_with_mil(const std::vector<VerifiedRun>& mil, const std::vector<VerifiedRun>& sil,
+                               double tolerance_rad) {
+  SilAgainstMil out;
+  out.within = mil.size() == sil.size();
+  for (size_t i = 0; i < mil.size() && i < sil.size(); ++i) {
+    out.runs.push_back(compare_tilt(mil[i].run, sil[i].run));
+    out.worst_rad = std::max(out.worst_rad, out.runs.back().max_difference_rad);
+    out.within = out.within && out.runs.back().within(tolerance_rad);
   }
   return out;
 }

@@ -37,4 +37,18 @@ TiltComparison compare_tilt(const MilRun& mil, const MilRun& sil);
 // The MIL runs' recorded controller inputs, as SIL open-loop vectors.
 std::vector<fixedpoint::SilRun> recorded_sil_runs(const std::vector<VerifiedRun>& runs);
 
+// SIL (a)'s vectors: random, full-scale and extreme runs (fixed seed), then
+// the MIL runs' recorded inputs.
+inline constexpr size_t kSilRandomSteps = 120000;
+std::vector<fixedpoint::SilRun> sil_open_loop_runs(const ControllerDesign& design, const std::vector<VerifiedRun>& mil);
+
+// SIL (b)'s tilt check: each SIL run against its MIL twin (same order).
+struct SilAgainstMil {
+  std::vector<TiltComparison> runs;
+  double worst_rad = 0;
+  bool within = false;         // every run within the tolerance, and as many runs
+};
+SilAgainstMil compare_with_mil(const std::vector<VerifiedRun>& mil, const std::vector<VerifiedRun>& sil,
+                               double tolerance_rad);
+
 }  // namespace upright::verify
