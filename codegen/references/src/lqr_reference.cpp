@@ -18,17 +18,11 @@ namespace {
 
 bool is_stepper(const LqrPlantModel& p) { return p.actuator == ActuatorType::stepper; }
 
-// The state after one control period of a push from rest, per N s: the
-// push's way into the linear model (the same force element as on the plant).
-Eigen::VectorXd measure_push_response(const RobotSpec& spec, const LinearModel& lm, double period_s) {
-  const double impulse_N_s = 1e-3;
-  Plant plant(spec);
-  plant.reset(PlantPoint{});
-  plant.push_next_interval(impulse_N_s);
-  plant.step_to(period_s, PlantInputs{});
+// The linear model's state read off the plant (entries the model lacks stay out).
+Eigen::VectorXd plant_state(const Plant& plant, const LinearModel& lm) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(lm.states.size());
   auto set = [&](const char* name, double value) {
-    if (const int i = lm.state_index(name); i >= 0) x[i] = value / impulse_N_s;
+    if (const int i = lm.state_index(name); i >= 0) x[i] = value;
   };
   set("tilt_rad", plant.tilt_rad());
   set("tilt_rate_rad_s", plant.tilt_rate_rad_s());
@@ -39,6 +33,17 @@ Eigen::VectorXd measure_push_response(const RobotSpec& spec, const LinearModel& 
   set("command_left_rad", plant.commanded_angle_rad(0));
   set("command_right_rad", plant.commanded_angle_rad(1));
   return x;
+}
+
+// The state after one control period of a push from rest, per N s: the
+// push's way into the linear model (the same force element as on the plant).
+Eigen::VectorXd measure_push_response(const RobotSpec& spec, const LinearModel& lm, double period_s) {
+  const double impulse_N_s = 1e-3;
+  Plant plant(spec);
+  plant.reset(PlantPoint{});
+  plant.push_next_interval(impulse_N_s);
+  plant.step_to(period_s, PlantInputs{});
+  return plant_state(plant, lm) / impulse_N_s;
 }
 
 // Driving straight at 1 m/s on level floor: the wheel (and rotor command)
@@ -69,22 +74,6 @@ void solve_drift(LqrPlantModel& p) {
   p.drift_offset = fixed;
   for (int j = 0; j < nf; ++j) p.drift_offset[free[j]] = solution[j];
   p.drift_input = solution.tail(2);
-}
-
-Eigen::VectorXd plant_state(const Plant& plant, const LinearModel& lm) {
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(lm.states.size());
-  auto set = [&](const char* name, double value) {
-    if (const int i = lm.state_index(name); i >= 0) x[i] = value;
-  };
-  set("tilt_rad", plant.tilt_rad());
-  set("tilt_rate_rad_s", plant.tilt_rate_rad_s());
-  set("wheel_left_rad", plant.wheel_angle_rad(0));
-  set("wheel_right_rad", plant.wheel_angle_rad(1));
-  set("wheel_rate_left_rad_s", plant.wheel_rate_rad_s(0));
-  set("wheel_rate_right_rad_s", plant.wheel_rate_rad_s(1));
-  set("command_left_rad", plant.commanded_angle_rad(0));
-  set("command_right_rad", plant.commanded_angle_rad(1));
-  return x;
 }
 
 struct StateRows {
