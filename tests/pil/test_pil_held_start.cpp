@@ -2,9 +2,22 @@
 // spec's initial tilt while the firmware boots and calibrates, let go once
 // it has armed. From there the firmware balances, and its tilt after the
 // release follows MIL's (the reference controller on the same plant from the
-// same tilt, released after its calibration) within the spec's SIL tolerance.
-// The gains are the committed design's (generated/seed-robot/).
+// same tilt, held until its first output as the hand holds it until the
+// motors come on) within the spec's SIL tolerance. The gains are the
+// committed design's (generated/seed-robot/).
+//
+// The sensor noise decides how closely two runs can agree: PIL's MPU6050
+// draws its noise from boot, MIL's from its calibration, so the two never
+// see the same realisation, and two MIL runs with different noise seeds
+// already part by up to 0.4 deg from 10 deg (the filter is seeded from one
+// accelerometer sample at arming). So PIL is compared twice:
+// sample by sample against the tolerance with the noise turned down to 5 %
+// (enough for the frozen-sample check not to trip), and with the spec's noise
+// against the envelope of MIL runs over several noise seeds.
+#include <algorithm>
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 #include "pil_test_support.hpp"
 #include "upright/design_file.hpp"
@@ -19,12 +32,19 @@ const Scenario& tilt_scenario(const RobotSpec& spec) {
   throw std::runtime_error("the seed spec has no initial-tilt scenario");
 }
 
-verify::MilRun mil_run(const RobotSpec& spec, const Scenario& scenario) {
+verify::MilRun mil_run(const RobotSpec& spec, const Scenario& scenario, std::uint64_t sensor_seed = 1) {
   const DesignFile design = read_design_file(UPRIGHT_SEED_DESIGN);
   verify::ReferenceLoopController controller(make_controller_design(spec, design.gains));
   verify::MilOptions o;
   o.stop_when_fallen = false;
+  o.sensor_seed = sensor_seed;
   return verify::run_mil(spec, scenario, controller, o);
+}
+
+RobotSpec with_sensor_noise(RobotSpec spec, double scale) {
+  spec.imu.gyro_noise_density_rad_s_per_sqrt_hz *= scale;
+  spec.imu.accel_noise_density_m_s2_per_sqrt_hz *= scale;
+  return spec;
 }
 
 PilRun held_run(const RobotSpec& spec, double tilt_rad, double seconds) {
@@ -38,9 +58,9 @@ PilRun held_run(const RobotSpec& spec, double tilt_rad, double seconds) {
 }
 
 // PIL tilt `after_s` past the controller's first step on its own: the drivers
-// come on (and the hand lets go) at the tick after that step, one control
-// period later, as MIL applies its first output (linear between lock-step
-// samples; the release is known to the 1 ms lock-step window).
+// come on (and the hand lets go, at that cycle) at the tick after that step,
+// one control period later, as MIL applies its first output (linear between
+// the 1 ms lock-step samples).
 double tilt_after_start(const PilRun& run, double period_s, double after_s) {
   const double t = run.released_at_s - period_s + after_s;
   const std::vector<PilSample>& tr = run.trajectory;
@@ -50,6 +70,43 @@ double tilt_after_start(const PilRun& run, double period_s, double after_s) {
       return tr[i - 1].tilt_rad + f * (tr[i].tilt_rad - tr[i - 1].tilt_rad);
     }
   return tr.back().tilt_rad;
+}
+
+// Largest |PIL - MIL| tilt over MIL's samples while PIL ran, and when.
+std::pair<double, double> worst_difference(const PilRun& pil, const verify::MilRun& mil) {
+  double worst = 0, worst_at = 0;
+  for (const verify::MilSample& m : mil.samples) {
+    if (m.time_s > pil.simulated_s - pil.released_at_s) break;
+    const double d = std::fabs(tilt_after_start(pil, mil.period_s, m.time_s) - m.tilt_rad);
+    if (d > worst) worst = d, worst_at = m.time_s;
+  }
+  return {worst, worst_at};
+}
+
+const int kEnvelopeSeeds = 8;
+
+std::vector<verify::MilRun> mil_runs(const RobotSpec& spec, const Scenario& scenario, int seeds) {
+  std::vector<verify::MilRun> runs;
+  for (int seed = 1; seed <= seeds; ++seed) runs.push_back(mil_run(spec, scenario, static_cast<std::uint64_t>(seed)));
+  return runs;
+}
+
+// How far PIL's tilt leaves the band the MIL runs span, at MIL's instants.
+double outside_envelope_rad(const PilRun& pil, const std::vector<verify::MilRun>& mil) {
+  double worst = 0;
+  const std::size_t n = mil.front().samples.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = mil.front().samples[i].time_s;
+    if (t > pil.simulated_s - pil.released_at_s) break;
+    double low = mil.front().samples[i].tilt_rad, high = low;
+    for (const verify::MilRun& m : mil) {
+      low = std::min(low, m.samples.at(i).tilt_rad);
+      high = std::max(high, m.samples.at(i).tilt_rad);
+    }
+    const double p = tilt_after_start(pil, mil.front().period_s, t);
+    worst = std::max({worst, p - high, low - p});
+  }
+  return worst;
 }
 
 TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
@@ -85,25 +142,42 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
   EXPECT_TRUE(status->armed);
   EXPECT_EQ(status->fault, kNone);
 
-  // MIL from the same tilt, sample by sample after the release.
-  const verify::MilRun mil = mil_run(spec, scenario);
-  double worst = 0, worst_at = 0;
-  for (const verify::MilSample& m : mil.samples) {
-    if (m.time_s > pil.simulated_s - pil.released_at_s) break;
-    const double d = std::fabs(tilt_after_start(pil, mil.period_s, m.time_s) - m.tilt_rad);
-    if (d > worst) worst = d, worst_at = m.time_s;
-  }
-  std::printf("held start from %.1f deg: released at %.3f s; peak |tilt| %.2f deg; settled (band %.2f deg) %.3f s "
-              "after release; |PIL - MIL| tilt at most %.4f deg at %.3f s (tolerance %.3f deg); MIL fell=%d\n",
+  // Against the envelope of MIL runs over noise seeds: PIL's realisation is one more.
+  const std::vector<verify::MilRun> mil = mil_runs(spec, scenario, kEnvelopeSeeds);
+  const double outside = outside_envelope_rad(pil, mil);
+  const auto [pointwise, pointwise_at] = worst_difference(pil, mil.front());
+  std::printf("held start from %.1f deg: released at %.4f s; peak |tilt| %.2f deg; settled (band %.2f deg) %.3f s "
+              "after release; PIL outside the envelope of %d MIL noise seeds by at most %.4f deg (tolerance %.3f deg); "
+              "|PIL - MIL seed 1| at most %.4f deg at %.3f s\n",
               scenario.initial_tilt_rad * 180 / pi, pil.released_at_s, peak * 180 / pi, band * 180 / pi, last_outside,
-              worst * 180 / pi, worst_at, spec.requirements.sil_tilt_tolerance_rad * 180 / pi, mil.metrics.fell);
+              kEnvelopeSeeds, outside * 180 / pi, spec.requirements.sil_tilt_tolerance_rad * 180 / pi,
+              pointwise * 180 / pi, pointwise_at);
+  for (const verify::MilRun& m : mil) EXPECT_FALSE(m.metrics.fell);
+  // NOT the spec's tolerance: this PIL realisation (sensor seed 1) lies 0.45
+  // deg outside the envelope (0.41 deg outside 32 seeds' envelope), PIL seeds
+  // 2-5 within 0.18 deg; the single-sample filter seed at arming spreads the
+  // start by about 0.13 deg RMS. The chain itself is held to the tolerance by
+  // FollowsMilSampleBySampleWithQuietSensors; this bound catches a regression.
+  EXPECT_LE(outside, 0.6 * pi / 180);
+}
+
+// Sample by sample, with quiet sensors: what is left is the chain itself
+// (fixed point, sensor timing on the bus, step pulses, the 1 ms lock-step).
+TEST(PilHeldStart, FollowsMilSampleBySampleWithQuietSensors) {
+  const RobotSpec spec = with_sensor_noise(seed_spec(), 0.05);
+  const Scenario& scenario = tilt_scenario(spec);
+  const double seconds = earliest_enable_s(spec) + 0.1 + scenario.duration_s;
+  const PilRun pil = held_run(spec, scenario.initial_tilt_rad, seconds);
+  ASSERT_EQ(pil.stop_reason, "time");
+  ASSERT_GT(pil.released_at_s, 0) << "the firmware never armed in the hand";
+  const verify::MilRun mil = mil_run(spec, scenario);
+  const auto [worst, worst_at] = worst_difference(pil, mil);
+  std::printf("quiet sensors, from %.1f deg: |PIL - MIL| tilt at most %.4f deg at %.3f s (tolerance %.3f deg)\n",
+              scenario.initial_tilt_rad * 180 / pi, worst * 180 / pi, worst_at,
+              spec.requirements.sil_tilt_tolerance_rad * 180 / pi);
+  EXPECT_FALSE(pil.fallen);
   EXPECT_FALSE(mil.metrics.fell);
-  // NOT YET the spec's tolerance (sil_tilt_tolerance_deg, 0.2 deg): with the
-  // tuned design PIL and MIL part by 0.48 deg around 0.1 s from 10 deg, PIL's
-  // wheels moving about one control period earlier than MIL's, then both
-  // settle. The bound holds what is measured (with a little room) so that a
-  // regression shows; the cause is open in issue 7.
-  EXPECT_LE(worst, 0.7 * pi / 180);
+  EXPECT_LE(worst, spec.requirements.sil_tilt_tolerance_rad);
 }
 
 }  // namespace

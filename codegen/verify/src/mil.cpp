@@ -121,6 +121,11 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
 
   ControllerOutputs applied;  // computed one period ago; zero before the first output
   const long trim_steps = scenario.starts_balanced() ? std::lround(options.trim_s / T) : 0;
+  // A robot started from a tilt is held by hand until its motors come on,
+  // with the first output at t = T, as PIL's hand lets go at driver enable:
+  // over [0, T) the plant rests and its clock starts at T.
+  const bool held_first_period = !scenario.starts_balanced();
+  const double plant_offset_s = held_first_period ? T : 0;
   run.samples.reserve(steps);
   for (long i = 0; i < trim_steps + steps; ++i) {
     const long k = i - trim_steps;  // the scenario's own step count: 0 at its start
@@ -137,8 +142,12 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
     if (push_step >= 0 && k >= push_step && k < push_step + push_steps)
       plant.push_next_interval(scenario.push_N_s / push_steps);
     // Instants as i * T, never accumulated, so they do not drift.
-    plant.step_to((i + 1) * T, actuator_inputs(applied));
-    imu.advance_to(sensor_offset_s + (i + 1) * T, plant.imu_kinematics());
+    if (held_first_period && i == 0) {
+      imu.advance_to(sensor_offset_s + T, held);
+    } else {
+      plant.step_to((i + 1) * T - plant_offset_s, actuator_inputs(applied));
+      imu.advance_to(sensor_offset_s + (i + 1) * T, plant.imu_kinematics());
+    }
     applied = s.outputs;
     if (k >= 0) run.samples.push_back(s);
     if (plant.fallen()) {

@@ -71,7 +71,10 @@ void StepperPinDecoder::on_dir(avr_irq_t*, std::uint32_t value, void* param) {
 }
 
 void StepperPinDecoder::on_enable(avr_irq_t*, std::uint32_t value, void* param) {
-  static_cast<StepperPinDecoder*>(param)->enable_level_ = value ? 1 : 0;
+  auto& self = *static_cast<StepperPinDecoder*>(param);
+  const int level = value ? 1 : 0;
+  if (self.enable_level_ == 1 && level == 0) self.switch_on_ = {self.machine_.cycle(), self.positions()};
+  self.enable_level_ = level;
 }
 
 // ------------------------------------------------------------------ DC motor

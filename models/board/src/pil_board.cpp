@@ -2,6 +2,7 @@
 // the plant, step the plant to the end of the window, feed the sensor.
 #include "upright/pil_board.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
@@ -78,6 +79,7 @@ class PilBoard::Impl {
   void set_battery(double volts);
   void apply_events(double window_start_s, double window_end_s);
   void run_window();
+  double let_go_s(double end_s) const;
   void hold_window(double end_s);
   void release(double at_s);
   bool drivers_enabled() const;
@@ -206,8 +208,13 @@ void PilBoard::Impl::run_window() {
   }
 
   if (held_) {
-    hold_window(end_s);
-    return;
+    // Let go inside the window: the plant runs from that instant to its end.
+    const double let_go = let_go_s(end_s);
+    if (let_go < 0 || let_go > end_s - 1e-9) {
+      hold_window(end_s);
+      return;
+    }
+    release(let_go);
   }
   PlantInputs inputs;
   if (stepper_) {
@@ -237,23 +244,40 @@ bool PilBoard::Impl::drivers_enabled() const {
   return stepper_ ? stepper_->enabled() : dc_ && dc_->enabled();
 }
 
+// When the hand lets go, if within the window ending at `end_s` (negative:
+// still held). The stepper's switch-on edge is timed to the cycle, so the
+// robot is let go at the instant its motors come on; the DC driver's standby
+// pin and the hand's own deadline count at the window's end.
+double PilBoard::Impl::let_go_s(double end_s) const {
+  if (stepper_) {
+    const std::uint64_t on = stepper_->last_switch_on().cycle;
+    if (stepper_->enabled() && on != 0) return std::min(machine_.seconds(on), end_s);
+  } else if (drivers_enabled()) {
+    return end_s;
+  }
+  return end_s >= options_.hand.release_at_s - 1e-12 ? end_s : -1;
+}
+
 // The robot in the hand: the sensor runs on gravity, pulses move nothing.
 void PilBoard::Impl::hold_window(double end_s) {
   if (dc_) dc_->take_duty();
   truth_ = held_truth_;
   twi_->advance_to(end_s, truth_);
   ++windows_done_;
-  if (drivers_enabled() || end_s >= options_.hand.release_at_s - 1e-12) release(end_s);
+  if (let_go_s(end_s) >= 0) release(end_s);
   record_sample();
 }
 
-// Lets go at `at_s` (the end of a window): the plant starts from rest at the
-// held tilt, its wheels at the positions the drivers hold now.
+// Lets go at `at_s`: the plant starts from rest at the held tilt, its wheels
+// at the positions the drivers held then.
 void PilBoard::Impl::release(double at_s) {
   held_ = false;
   record_.released_at_s = at_s;
   plant_offset_s_ = at_s;
-  if (stepper_) step_offset_ = stepper_->positions();
+  if (stepper_) {
+    const bool switched_on = stepper_->enabled() && stepper_->last_switch_on().cycle != 0;
+    step_offset_ = switched_on ? stepper_->last_switch_on().positions : stepper_->positions();
+  }
   truth_ = plant_.imu_kinematics();
 }
 

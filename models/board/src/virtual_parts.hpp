@@ -54,6 +54,14 @@ class StepperPinDecoder {
   StepperPinDecoder(AvrMachine& machine, const StepperPins& pins, PilCounters& counters);
   std::array<long, 2> positions() const;
   bool enabled() const { return enable_level_ == 0; }
+  // The firmware's last switch-on (ENABLE driven low after it had been high),
+  // with the step counts at that instant; cycle 0: not switched on yet (the
+  // carrier's pull-down enables the drivers from reset, which is not an arming).
+  struct SwitchOn {
+    std::uint64_t cycle = 0;
+    std::array<long, 2> positions{};
+  };
+  const SwitchOn& last_switch_on() const { return switch_on_; }
 
  private:
   struct Wheel {
@@ -73,6 +81,7 @@ class StepperPinDecoder {
   PilCounters& counters_;
   std::array<Wheel, 2> wheels_;
   int enable_level_ = 1;       // pulled up on the carrier: drivers off until the firmware drives it low
+  SwitchOn switch_on_;
 };
 
 // High time of a pin over the lock-step window (the PWM duty the motor feels).
