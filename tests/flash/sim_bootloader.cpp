@@ -3,16 +3,22 @@
 // boot section, its UART0 on a pseudo-terminal. Prints "pty <path>" on
 // stdout once the terminal is open, then runs until killed or until the
 // simulated time given as the second argument (seconds) has passed.
+// The chip is held to real time, as a real one runs: simavr free-running
+// would time the bootloader's waits for avrdude (about a second between
+// bytes) in a fraction of that on the wall clock, so a moment's delay in
+// avrdude on a loaded machine would let the bootloader give up.
 //
 //   sim_bootloader BOOTLOADER.hex [SECONDS]
 //
 // The simulator runs as its own process because uart_pty_stop() hangs in
 // simavr 1.6: the test kills it instead.
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <thread>
 
 extern "C" {
 #include <simavr/sim_avr.h>
@@ -85,9 +91,17 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
 
   const avr_cycle_count_t end = static_cast<avr_cycle_count_t>(seconds * avr->frequency);
+  const auto started = std::chrono::steady_clock::now();
+  const avr_cycle_count_t pace_every = avr->frequency / 1000;  // check the clock each simulated ms
+  avr_cycle_count_t next_pace = pace_every;
   while (avr->cycle < end) {
     const int state = avr_run(avr);
     if (state == cpu_Done || state == cpu_Crashed) break;
+    if (avr->cycle < next_pace) continue;
+    next_pace = avr->cycle + pace_every;
+    const auto simulated = std::chrono::duration<double>(static_cast<double>(avr->cycle) / avr->frequency);
+    const auto ahead = simulated - (std::chrono::steady_clock::now() - started);
+    if (ahead.count() > 0) std::this_thread::sleep_for(ahead);
   }
   std::fflush(stdout);
   std::_Exit(0);  // no uart_pty_stop(): it hangs in simavr 1.6
