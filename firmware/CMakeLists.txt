@@ -7,7 +7,7 @@
 # and builds upright_firmware.elf, .hex and .map, with -fstack-usage files
 # and the link relocations kept (-Wl,-q) for the stack-depth analysis.
 cmake_minimum_required(VERSION 3.25)
-project(upright_firmware LANGUAGES CXX)
+project(upright_firmware LANGUAGES CXX ASM)
 
 if(NOT CMAKE_SYSTEM_PROCESSOR STREQUAL "avr")
   message(FATAL_ERROR "configure this project with -DCMAKE_TOOLCHAIN_FILE=cmake/avr-toolchain.cmake")
@@ -43,7 +43,7 @@ set(app_sources
   drivers/battery_adc.cpp
   drivers/eeprom_store.cpp)
 if(UPRIGHT_ACTUATOR STREQUAL "stepper")
-  list(APPEND app_sources drivers/stepper.cpp)
+  list(APPEND app_sources drivers/stepper.cpp drivers/step_pulse.S)
 elseif(UPRIGHT_ACTUATOR STREQUAL "dc_motor")
   list(APPEND app_sources drivers/dc_motor.cpp)
 else()

@@ -36,11 +36,35 @@ add_custom_command(OUTPUT ${_float_elf}
   COMMENT "avr-g++: float controller bench" VERBATIM)
 add_custom_target(bench_pil_avr DEPENDS ${_fixed_elf} ${_float_elf})
 
+# The 1 kHz loop: the same firmware and tuned design built from a copy of
+# the spec with control_rate_hz 1000 (the generator discretises the design's
+# gains at the spec's rate; the firmware derives its timer, deadlines and
+# detection counts from it).
+file(READ ${PROJECT_SOURCE_DIR}/models/${_robot}.yaml _spec)
+string(REGEX REPLACE "control_rate_hz: *500( |\n)" "control_rate_hz: 1000\\1" _spec_1khz "${_spec}")
+if(_spec_1khz STREQUAL _spec)
+  message(FATAL_ERROR "bench/pil: models/${_robot}.yaml has no 'control_rate_hz: 500' to copy at 1 kHz")
+endif()
+set(_khz_dir ${CMAKE_CURRENT_BINARY_DIR}/seed-1khz)
+set(_khz_spec ${_khz_dir}/models/${_robot}-1khz.yaml)
+file(CONFIGURE OUTPUT ${_khz_spec} CONTENT "${_spec_1khz}" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/${_robot}.yaml)
+set(_khz_elf ${_khz_dir}/avr/cmake/upright_firmware.elf)
+add_custom_target(bench_pil_1khz_firmware
+  COMMAND $<TARGET_FILE:upright> generate ${_khz_spec} --design ${_generated}/design.yaml
+          --out ${_khz_dir}/generated
+  COMMAND $<TARGET_FILE:upright> build ${_khz_spec} --generated ${_khz_dir}/generated --build-dir ${_khz_dir}/avr
+  BYPRODUCTS ${_khz_elf}
+  COMMENT "upright generate + build: seed-robot firmware at 1 kHz for bench/pil"
+  VERBATIM)
+add_dependencies(bench_pil_1khz_firmware upright)
+
 add_executable(bench_pil bench_pil.cpp)
-add_dependencies(bench_pil bench_pil_avr upright_pil_seed_firmware)
+add_dependencies(bench_pil bench_pil_avr upright_pil_seed_firmware bench_pil_1khz_firmware)
 get_property(_firmware_elf GLOBAL PROPERTY upright_pil_seed_elf)
 target_link_libraries(bench_pil PRIVATE upright_board upright_spec fmt::fmt)
 target_compile_definitions(bench_pil PRIVATE
-  UPRIGHT_SEED_SPEC="${PROJECT_SOURCE_DIR}/models/${_robot}.yaml"
+  UPRIGHT_SEED_SPEC="${PROJECT_SOURCE_DIR}/models/${_robot}.yaml" UPRIGHT_SEED_1KHZ_SPEC="${_khz_spec}"
+  UPRIGHT_SEED_1KHZ_FIRMWARE="${_khz_elf}"
   UPRIGHT_FIXED_BENCH_ELF="${_fixed_elf}" UPRIGHT_FLOAT_BENCH_ELF="${_float_elf}"
   UPRIGHT_SEED_FIRMWARE="${_firmware_elf}")

@@ -2,8 +2,17 @@
 // fixed-point controller beside the same blocks in float on the AVR (same
 // inputs), and the real firmware's whole loop, CPU load and step interrupt
 // on the PIL board, with the PIL speed. Prints the goals beside them.
+//
+// The loop is measured twice: the firmware built from the spec as it is
+// (500 Hz), and the same firmware and design built from a copy of the spec
+// with control_rate_hz 1000 (the "whole loop at 1 kHz" goal). Both
+// run on the stand (wheels free, so the speed loop drives them to the
+// spec's step-rate limit: the step interrupts' worst case) with a ground
+// station's traffic on the link (EZ-GUI: SET_RAW_RC and telemetry requests
+// every 100 ms).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 
@@ -28,15 +37,107 @@ void print(const char* what, const FunctionProfile& p) {
               (unsigned long long)p.min_cycles, p.mean_cycles, (unsigned long long)p.max_cycles);
 }
 
-}  // namespace
+// What a ground station sends: EZ-GUI's SET_RAW_RC every 100 ms (sticks
+// centred: the commands are parsed, scaled and fed to the controller) and a
+// round of telemetry requests.
+std::vector<UartBurst> ground_station(double seconds) {
+  std::vector<UartBurst> script;
+  const std::uint8_t polls[] = {101, 108, 102, 104, 105};  // STATUS ATTITUDE RAW_IMU MOTOR RC
+  for (double t = 0.05; t < seconds; t += 0.1) {
+    UartBurst b;
+    b.at_s = t;
+    b.bytes = msp_set_raw_rc({{1500, 1500, 1500, 1500, 1500, 1500, 1500, 1500}});
+    for (std::uint8_t c : polls) {
+      const std::vector<std::uint8_t> r = msp_request(c);
+      b.bytes.insert(b.bytes.end(), r.begin(), r.end());
+    }
+    script.push_back(b);
+  }
+  return script;
+}
 
-// Arguments: more firmware functions to time in the loop run (demangled
-// names without arguments, e.g. upright::fw::control_timer_sleep_until).
-int main(int argc, char** argv) {
-  const RobotSpec spec = load_spec(UPRIGHT_SEED_SPEC);
+// A profile's calls and cycles from one snapshot to a later one.
+struct Window {
+  double calls = 0, cycles = 0;
+  double mean() const { return calls > 0 ? cycles / calls : 0; }
+};
+Window window(const FunctionProfile& before, const FunctionProfile& after) {
+  return {double(after.calls) - double(before.calls),
+          after.mean_cycles * after.calls - before.mean_cycles * before.calls};
+}
+
+struct LoopFigures {
+  double rate_hz = 0;
+  double clock_hz = 0;
+  double steps = 0;             // control steps in the window
+  double busy = 0;              // CPU cycles per step, everything but sleep
+  double controller = 0;        // the generated controller inside the loop, per step
+  double step_isr = 0;          // both step-pulse interrupts, per step
+  double step_isr_each = 0;     // one interrupt (max)
+  double twi_isr = 0;           // the sensor burst's interrupts, per step
+  double step_rate_hz[2] = {0, 0};
+  double load_pct() const { return 100 * busy * rate_hz / clock_hz; }
+};
+
+// The loop of one firmware build from 1.5 s (calibrated, armed, wheels at
+// speed) to 3 s; prints its profiles over the whole run.
+LoopFigures measure_loop(const RobotSpec& spec, const std::string& elf, const std::vector<std::string>& extra) {
   std::string ns = spec.name;
   for (char& c : ns) c = c == '-' ? '_' : c;
-  const double period = spec.mcu.clock_hz / spec.mcu.control_rate_hz;
+  PilOptions o;
+  o.seconds = 3.0;
+  o.plant.mount = Mount::stand;
+  o.uart = ground_station(o.seconds);
+  o.profile_functions = {ns + "::step", "upright::fw::robot_step", "__vector_11", "__vector_12", "__vector_24"};
+  o.profile_functions.insert(o.profile_functions.end(), extra.begin(), extra.end());
+  PilBoard board(spec, elf, o);
+  board.run_until(1.5);
+  const PilRun a = board.record();
+  const std::uint64_t c0 = board.cycle(), s0 = board.sleep_cycles();
+  board.run_until(3.0);
+  const PilRun& b = board.record();
+
+  LoopFigures f;
+  f.rate_hz = spec.mcu.control_rate_hz;
+  f.clock_hz = spec.mcu.clock_hz;
+  f.steps = double(b.counters.debug_pin.pulses - a.counters.debug_pin.pulses);
+  f.busy = double((board.cycle() - c0) - (board.sleep_cycles() - s0)) / f.steps;
+  f.controller = window(a.profiles[0], b.profiles[0]).cycles / f.steps;
+  f.step_isr = (window(a.profiles[2], b.profiles[2]).cycles + window(a.profiles[3], b.profiles[3]).cycles) / f.steps;
+  f.step_isr_each = double(std::max(b.profiles[2].max_cycles, b.profiles[3].max_cycles));
+  f.twi_isr = window(a.profiles[4], b.profiles[4]).cycles / f.steps;
+  const double window_s = (board.cycle() - c0) / spec.mcu.clock_hz;
+  for (int w = 0; w < 2; ++w)
+    f.step_rate_hz[w] = double(b.counters.steps[w].rising_edges - a.counters.steps[w].rising_edges) / window_s;
+
+  for (std::size_t i = 5; i < b.profiles.size(); ++i) print(b.profiles[i].name.c_str(), b.profiles[i]);
+  print("generated controller in the loop", b.profiles[0]);
+  print("whole control step (robot_step)", b.profiles[1]);
+  print("left step-pulse interrupt", b.profiles[2]);
+  print("right step-pulse interrupt", b.profiles[3]);
+  print("TWI interrupt (sensor burst)", b.profiles[4]);
+  std::printf("  (robot_step runs from the tick to its end, its sleep while the sensor's burst crosses the bus "
+              "included; MSP replies sent: %zu)\n",
+              b.msp_replies.size());
+  std::printf("  1.5..3 s: %.0f steps, step pulses %.0f + %.0f /s; per control step: CPU busy %.0f cycles "
+              "(everything but sleep), of which step-pulse interrupts %.0f, TWI interrupts %.0f, generated "
+              "controller %.0f, the rest %.0f\n",
+              f.steps, f.step_rate_hz[0], f.step_rate_hz[1], f.busy, f.step_isr, f.twi_isr, f.controller,
+              f.busy - f.step_isr - f.twi_isr - f.controller);
+  std::printf("  CPU load at %.0f Hz: %.1f %%\n", f.rate_hz, f.load_pct());
+  return f;
+}
+
+}  // namespace
+
+// Arguments: more firmware functions to time in the loop runs (demangled
+// names without arguments, e.g. upright::fw::control_timer_sleep_while).
+int main(int argc, char** argv) {
+  const RobotSpec spec = load_spec(UPRIGHT_SEED_SPEC);
+  const RobotSpec spec_1khz = load_spec(UPRIGHT_SEED_1KHZ_SPEC);
+  std::string ns = spec.name;
+  for (char& c : ns) c = c == '-' ? '_' : c;
+  const std::vector<std::string> extra(argv + 1, argv + argc);
 
   std::printf("bench/pil (%s, ATmega328P at %.0f MHz, avr-g++ -Os; cycles exact from simavr)\n", spec.name.c_str(),
               spec.mcu.clock_hz / 1e6);
@@ -49,51 +150,26 @@ int main(int argc, char** argv) {
               floating.mean_cycles / fixed.mean_cycles, fixed.max_cycles <= 1000 ? "met" : "MISSED",
               floating.mean_cycles >= 10 * fixed.mean_cycles ? "met" : "MISSED");
 
-  std::printf("the firmware on the PIL board (stand, 3 s):\n");
-  PilOptions o;
-  o.seconds = 3.0;
-  o.plant.mount = Mount::stand;
-  o.profile_functions = {ns + "::step", "upright::fw::robot_step", "__vector_11", "__vector_12"};
-  for (int i = 1; i < argc; ++i) o.profile_functions.push_back(argv[i]);
-  const PilRun run = run_pil(spec, UPRIGHT_SEED_FIRMWARE, o);
-  for (std::size_t i = 4; i < run.profiles.size(); ++i) print(run.profiles[i].name.c_str(), run.profiles[i]);
-  print("generated controller in the loop", run.profiles[0]);
-  print("whole control step (robot_step)", run.profiles[1]);
-  print("left step-pulse interrupt", run.profiles[2]);
-  print("right step-pulse interrupt", run.profiles[3]);
-  const DebugPinStats& d = run.counters.debug_pin;
-  std::printf("  debug pin (D7) high: mean %.0f max %llu cycles over %llu steps\n", d.mean_high_cycles,
-              (unsigned long long)d.max_high_cycles, (unsigned long long)d.pulses);
-  std::printf("  (robot_step runs from the tick to its end, its sleep while the sensor's burst crosses the bus "
-              "included)\n");
-
-  // The CPU's busy time from the core's own sleep: the step and every
-  // interrupt (TWI bytes, UART, timers, step pulses), after boot and
-  // calibration. simavr's TWI takes 9 us per byte whatever the bit rate (at
-  // 400 kHz a byte takes 22.5 us): the burst's length is not realistic, but
-  // the CPU cycles spent on it are, as the bytes are moved by interrupt.
-  PilBoard board(spec, UPRIGHT_SEED_FIRMWARE, [] {
-    PilOptions b;
-    b.plant.mount = Mount::stand;
-    return b;
-  }());
-  board.run_until(1.5);
-  const std::uint64_t c0 = board.cycle(), s0 = board.sleep_cycles(), p0 = board.record().counters.debug_pin.pulses;
-  board.run_until(3.0);
-  const double steps = static_cast<double>(board.record().counters.debug_pin.pulses - p0);
-  const double busy = static_cast<double>((board.cycle() - c0) - (board.sleep_cycles() - s0)) / steps;
-  const double isr_per_step = (run.profiles[2].mean_cycles * run.profiles[2].calls +
-                               run.profiles[3].mean_cycles * run.profiles[3].calls) /
-                              static_cast<double>(run.profiles[1].calls);
-  std::printf("  CPU busy per control step (1.5..3 s, everything but sleep): %.0f cycles; load at %.0f Hz %.1f %%\n",
-              busy, spec.mcu.control_rate_hz, 100 * busy / period);
-  std::printf("  whole loop at 1 kHz: %.1f %% CPU (goal < 50 %%, i.e. < %.0f cycles per step: %s); step-pulse "
-              "interrupts in this run %.0f cycles per step\n",
-              100 * busy / (spec.mcu.clock_hz / 1000), spec.mcu.clock_hz / 1000 / 2,
-              busy < spec.mcu.clock_hz / 1000 / 2 ? "met" : "MISSED", isr_per_step);
-  std::printf("  step interrupts at the spec's %.0f steps/s on both wheels: %.1f %%\n",
+  std::printf("the firmware on the PIL board (stand, 3 s, ground-station traffic), as specified (%.0f Hz):\n",
+              spec.mcu.control_rate_hz);
+  const LoopFigures spec_rate = measure_loop(spec, UPRIGHT_SEED_FIRMWARE, extra);
+  std::printf("the same firmware and design built at 1 kHz (spec copy with control_rate_hz 1000):\n");
+  const LoopFigures khz = measure_loop(spec_1khz, UPRIGHT_SEED_1KHZ_FIRMWARE, extra);
+  const double budget = spec.mcu.clock_hz / 1000 / 2;
+  std::printf("  whole loop at 1 kHz: %.0f cycles per 1 ms step, %.1f %% CPU (goal < 50 %%, i.e. < %.0f cycles: %s); "
+              "at %.0f Hz: %.1f %%\n",
+              khz.busy, khz.load_pct(), budget, khz.busy < budget ? "met" : "MISSED", spec_rate.rate_hz,
+              spec_rate.load_pct());
+  // The generated controller has its own goal (<= 1,000 cycles, above); what
+  // the rest of the loop leaves for it at 1 kHz, and the load once it meets it.
+  const double rest = khz.busy - khz.controller;
+  std::printf("  at 1 kHz without the generated controller: %.0f cycles; with it at its 1000-cycle goal: %.1f %% "
+              "CPU (projection, not a measurement)\n",
+              rest, 100 * (rest + 1000) / (spec.mcu.clock_hz / 1000));
+  std::printf("  step interrupts at the spec's %.0f steps/s on both wheels: %.1f %% CPU (%.0f cycles each)\n",
               spec.actuator.stepper_driver.max_step_rate_hz,
-              100 * 2 * spec.actuator.stepper_driver.max_step_rate_hz * run.profiles[2].max_cycles / spec.mcu.clock_hz);
+              100 * 2 * spec.actuator.stepper_driver.max_step_rate_hz * khz.step_isr_each / spec.mcu.clock_hz,
+              khz.step_isr_each);
 
   PilOptions plain;  // the PIL speed without the per-instruction profiler
   plain.seconds = 3.0;

@@ -33,8 +33,10 @@ void actuators_apply(int16_t left, int16_t right, bool enabled) {
   dc_motor_enable(enabled);
 }
 
-int32_t actuators_wheel_left() { return dc_encoder_left(); }
-int32_t actuators_wheel_right() { return dc_encoder_right(); }
+void actuators_wheels(int32_t& left, int32_t& right) {
+  left = dc_encoder_left();
+  right = dc_encoder_right();
+}
 
 #else
 
@@ -50,8 +52,7 @@ void actuators_apply(int16_t left, int16_t right, bool enabled) {
   stepper_enable(enabled);
 }
 
-int32_t actuators_wheel_left() { return stepper_position_left(); }
-int32_t actuators_wheel_right() { return stepper_position_right(); }
+void actuators_wheels(int32_t& left, int32_t& right) { stepper_positions(left, right); }
 
 #endif
 

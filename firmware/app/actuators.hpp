@@ -13,8 +13,7 @@ void actuators_init();
 void actuators_apply(int16_t left, int16_t right, bool enabled);
 
 // Wheel positions for the controller: encoder counts (DC) or emitted steps.
-int32_t actuators_wheel_left();
-int32_t actuators_wheel_right();
+void actuators_wheels(int32_t& left, int32_t& right);
 
 // What was last commanded (steps/s after the slew limit, or PWM counts).
 int16_t actuators_commanded_left();

@@ -43,8 +43,7 @@ GyroCalibration::Status GyroCalibration::update(const ImuSample& sample) {
   return kDone;
 }
 
-bool AccelCalibration::update(const ImuSample& sample, int16_t lsb_per_g, int16_t zero[3]) {
-  if (!running_) return false;
+bool AccelCalibration::accumulate(const ImuSample& sample, int16_t lsb_per_g, int16_t zero[3]) {
   for (uint8_t i = 0; i < 3; ++i) sum_[i] += sample.accel[i];
   if (++count_ < kSamples) return false;
   for (uint8_t i = 0; i < 3; ++i) zero[i] = static_cast<int16_t>(sum_[i] / kSamples);

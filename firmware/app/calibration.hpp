@@ -51,10 +51,15 @@ class AccelCalibration {
 
   void start() { count_ = 0, running_ = true, sum_[0] = sum_[1] = sum_[2] = 0; }
   bool running() const { return running_; }
-  // True once, when the block completes and zero has been written.
-  bool update(const ImuSample& sample, int16_t lsb_per_g, int16_t zero[3]);
+  // True once, when the block completes and zero has been written. Inline:
+  // every step calls it, and it is almost never running.
+  bool update(const ImuSample& sample, int16_t lsb_per_g, int16_t zero[3]) {
+    return running_ && accumulate(sample, lsb_per_g, zero);
+  }
 
  private:
+  bool accumulate(const ImuSample& sample, int16_t lsb_per_g, int16_t zero[3]);
+
   bool running_ = false;
   uint8_t count_ = 0;
   int32_t sum_[3] = {0, 0, 0};

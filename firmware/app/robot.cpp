@@ -88,7 +88,10 @@ TunedParams default_params() {
   return p;
 }
 
+void refresh_telemetry();
+
 void on_frame(void*, const MspFrame& frame) {
+  refresh_telemetry();  // the first frame of a step brings it up to the last step's end
   uint8_t reply[kMspMaxFrame];
   const uint8_t n = msp_respond(frame, g_telemetry, g_requests, reply, sizeof(reply));
   UartTxRing& tx = uart_tx();
@@ -143,18 +146,29 @@ inline int16_t scale(int16_t x, int32_t ratio) {
 const int32_t kSpeedPerStick = ratio_q16(kMaxSpeedMmS, 500);
 const int32_t kTurnPerStick = ratio_q16(kMaxTurnDps, 500);
 
+// The demand changes only when a SET_RAW_RC arrives or the link expires, so
+// it is scaled then, not every step (the dead band's rescale divides: about
+// 1,300 cycles for the two sticks).
 DriveCommand drive_command(bool received) {
-  const DriveDemand d = drive_demand(g_requests.rc, g_link.fresh(), kDriveMapping);
-  DriveCommand c;
-  c.speed_mm_s = scale(d.forward, kSpeedPerStick);
-  // Stick right (roll above centre) turns clockwise: a negative turn rate.
-  c.turn_dps = static_cast<int16_t>(-scale(d.turn, kTurnPerStick));
-  c.received = received && g_link.fresh();
+  static DriveCommand c;
+  static bool scaled = false, scaled_fresh = false;
+  const bool fresh = g_link.fresh();
+  if (received || !scaled || fresh != scaled_fresh) {
+    const DriveDemand d = drive_demand(g_requests.rc, fresh, kDriveMapping);
+    c.speed_mm_s = scale(d.forward, kSpeedPerStick);
+    // Stick right (roll above centre) turns clockwise: a negative turn rate.
+    c.turn_dps = static_cast<int16_t>(-scale(d.turn, kTurnPerStick));
+    scaled = true;
+    scaled_fresh = fresh;
+  }
+  c.received = received && fresh;
   return c;
 }
 
 // The burst read by interrupt, awaited at most this far into the step (timer
-// counts): 18 bytes at 400 kHz take 405 us, half a period at 1 kHz is 500 us.
+// counts): 18 bytes at 400 kHz take 405 us (about 415 us with the START,
+// repeated START and STOP), half a period at 1 kHz is 500 us; the burst is
+// started first thing in the step.
 const uint8_t kSensorDeadline = kControlTimerTop / 2;
 
 uint8_t g_image[kMpuImageBytes];  // written by the TWI interrupt
@@ -200,12 +214,33 @@ uint16_t motor_channel(int16_t command, int32_t per_full_scale) {
   return static_cast<uint16_t>(1500 + scale(command, per_full_scale));
 }
 
-void refresh_telemetry(const ActuatorCommand& c, bool armed) {
+// What the telemetry reports, kept at the end of each step; the MSP image is
+// filled from it only when a request has come (refresh_telemetry), not every
+// step.
+struct StepEnd {
+  int16_t tilt_decideg;
+  int16_t motor_left, motor_right;  // the commanded rates or duties
+  bool armed;
+};
+StepEnd g_step_end;
+bool g_telemetry_fresh;  // the image matches g_step_end
+
+void keep_step_end(const ActuatorCommand& c, bool armed) {
+  g_step_end.tilt_decideg = c.tilt_decideg;
+  g_step_end.motor_left = actuators_commanded_left();
+  g_step_end.motor_right = actuators_commanded_right();
+  g_step_end.armed = armed;
+  g_telemetry_fresh = false;
+}
+
+void refresh_telemetry() {
+  if (g_telemetry_fresh) return;
+  g_telemetry_fresh = true;
   MspStatus& s = g_telemetry.status;
   s.cycle_time_us = g_busy_us;
   s.i2c_errors = g_health.i2c_errors();
   s.sensors = g_driver_fault == kFaultNone ? kMspSensorAcc : 0;
-  s.flags = kMspFlagAngleMode | (armed ? kMspFlagArmed : 0);
+  s.flags = kMspFlagAngleMode | (g_step_end.armed ? kMspFlagArmed : 0);
   s.fault_code = g_supervisor.fault_code();
   for (uint8_t i = 0; i < 3; ++i) {
     g_telemetry.raw_imu.acc[i] = g_sample.accel[i];
@@ -216,14 +251,34 @@ void refresh_telemetry(const ActuatorCommand& c, bool armed) {
 #else
   const int32_t per_count = ratio_q16(500, kMaxStepRateHz);
 #endif
-  g_telemetry.motor.value[0] = motor_channel(actuators_commanded_left(), per_count);
-  g_telemetry.motor.value[1] = motor_channel(actuators_commanded_right(), per_count);
+  g_telemetry.motor.value[0] = motor_channel(g_step_end.motor_left, per_count);
+  g_telemetry.motor.value[1] = motor_channel(g_step_end.motor_right, per_count);
   const bool fresh = g_link.fresh();
   for (uint8_t i = 0; i < kMspChannels; ++i) {
     g_telemetry.rc.value[i] = fresh ? g_requests.rc.value[i] : kMspRcCentre;
   }
-  g_telemetry.attitude.pitch_decideg = c.tilt_decideg;
+  g_telemetry.attitude.pitch_decideg = g_step_end.tilt_decideg;
   g_telemetry.pid = g_params.pid;
+}
+
+// The LED's pattern changes at most once a slot (2^kLedSlotShift steps) or
+// when the fault or the arming changes; led_on's modulo costs about 150
+// cycles, so it is evaluated only then.
+void update_led(bool armed) {
+  static uint16_t slot = 0xFFFF;
+  static uint8_t fault = 0xFF;
+  static bool was_armed = false;
+  const uint16_t now = static_cast<uint16_t>(g_tick >> kLedSlotShift);
+  const uint8_t f = g_supervisor.fault_code();
+  if (now == slot && f == fault && armed == was_armed) return;
+  slot = now;
+  fault = f;
+  was_armed = armed;
+  if (led_on(f, armed, g_tick, kLedSlotShift)) {
+    PORTB |= pins::kLed;
+  } else {
+    PORTB &= static_cast<uint8_t>(~pins::kLed);
+  }
 }
 
 void serve_link() {
@@ -248,6 +303,7 @@ void robot_init() {
     g_requests.rc.value[i] = kMspRcCentre;
     g_telemetry.motor.value[i] = 1000;
   }
+  g_telemetry_fresh = true;  // the image above until the first step has ended
   g_driver_fault = mpu6050_init();
   controller_reset(0);
 }
@@ -259,13 +315,15 @@ void robot_step(uint8_t missed_ticks) {
   } else {
     g_overrun_run = 0;
   }
+  // The burst starts first (a few dozen cycles): at 1 kHz and 400 kHz the
+  // 18 bytes take about 415 us of the 500 us deadline.
+  const bool reading = start_sensor_read();
   // The command computed in the last step takes effect at this tick: one
   // period of computation delay, fixed and free of the step's jitter, as the
   // controller was designed and verified for (MIL's output timing).
   actuators_apply(g_pending.left, g_pending.right, g_pending_enabled);
 
   // The burst crosses the bus while the link is served.
-  const bool reading = start_sensor_read();
   serve_link();  // answered from the last step's telemetry
   const bool received = act_on_requests(g_supervisor.armed());
 
@@ -288,8 +346,9 @@ void robot_step(uint8_t missed_ticks) {
   // command until the health monitor trips (within its detection bound).
   static ActuatorCommand command = ActuatorCommand();
   if (read_ok) {
-    command = controller_step(g_sample, g_params.accel_zero, actuators_wheel_left(),
-                              actuators_wheel_right(), drive_command(received));
+    int32_t wheel_left, wheel_right;
+    actuators_wheels(wheel_left, wheel_right);
+    command = controller_step(g_sample, g_params.accel_zero, wheel_left, wheel_right, drive_command(received));
   }
   const SupervisorInputs in = {sensor_fault, system_fault(battery_low), g_gyro_calibration.done(),
                                command.tilt_decideg, moving(g_sample)};
@@ -306,13 +365,9 @@ void robot_step(uint8_t missed_ticks) {
   g_pending = command;
   g_pending_enabled = enabled;
 
-  if (led_on(g_supervisor.fault_code(), armed, g_tick, kLedSlotShift)) {
-    PORTB |= pins::kLed;
-  } else {
-    PORTB &= static_cast<uint8_t>(~pins::kLed);
-  }
+  update_led(armed);
   ++g_tick;
-  refresh_telemetry(command, armed);
+  keep_step_end(command, armed);
   g_busy_us = control_timer_elapsed_us();
 }
 

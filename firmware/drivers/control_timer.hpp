@@ -15,11 +15,12 @@ void control_timer_init(uint8_t clock_select, uint8_t top);
 // (0 when the loop kept up).
 uint8_t control_timer_wait();
 
-// Within a step: sleeps (idle) until done() holds, or until the timer has
-// counted `deadline` prescaler ticks since the step's tick (or the next tick
-// came), whichever is first; Timer2's compare B wakes it at the deadline.
-// Returns done(). deadline: at most the timer's top.
-bool control_timer_sleep_until(bool (*done)(), uint8_t deadline);
+// Within a step: sleeps (idle) while `watched` (a byte an interrupt writes)
+// equals value, or until the timer has counted `deadline` prescaler ticks
+// since the step's tick (or the next tick came), whichever is first;
+// Timer2's compare B wakes it at the deadline. Returns whether `watched`
+// changed. deadline: at most the timer's top.
+bool control_timer_sleep_while(const volatile uint8_t& watched, uint8_t value, uint8_t deadline);
 
 // Microseconds since the tick of the current step (more than a period when
 // the step overran): the step's busy time.

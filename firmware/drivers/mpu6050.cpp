@@ -57,7 +57,7 @@ void mpu6050_start_read(uint8_t* image) {
 }
 
 bool mpu6050_finish_read(uint8_t deadline) {
-  control_timer_sleep_until(twi_burst_finished, deadline);
+  control_timer_sleep_while(twi_burst_state_byte(), kTwiBurstBusy, deadline);
   const TwiBurst state = twi_burst_state();
   if (state == kTwiBurstBusy) twi_burst_abort(config::kTwiBitRate);
   return state == kTwiBurstDone;

@@ -1,25 +1,56 @@
 #include "drivers/stepper.hpp"
 
-#include <avr/interrupt.h>
 #include <avr/io.h>
+#include <stddef.h>
 #include <util/atomic.h>
 
 #include "board/pins.hpp"
 
 namespace upright { namespace fw {
 
+// The compare interrupts (drivers/step_pulse.S) only count pulses, 16 bits:
+// 3 s of steps at 20,000 steps/s, against one control period between folds.
+// The main loop folds the count into the signed position with interrupts
+// off, before every direction change and every read.
+struct StepWheel {
+  volatile uint16_t period;  // byte offset 0: read by the interrupt
+  volatile uint16_t pulses;  // byte offset 2: written by the interrupt only
+  uint16_t folded;           // pulses already in position
+  int8_t direction;          // +1 or -1: the sign of the pulses since the last fold
+  int32_t position;
+};
+static_assert(offsetof(StepWheel, period) == 0 && offsetof(StepWheel, pulses) == 2,
+              "drivers/step_pulse.S addresses period and pulses at these offsets");
+static_assert(pins::kLeftStep == _BV(PORTD2) && pins::kRightStep == _BV(PORTD4),
+              "drivers/step_pulse.S drives these STEP pins");
+
+}}  // namespace upright::fw
+
+// The names step_pulse.S uses.
+extern "C" {
+upright::fw::StepWheel upright_step_left = {0, 0, 0, 1, 0};
+upright::fw::StepWheel upright_step_right = {0, 0, 0, 1, 0};
+}
+
+namespace upright { namespace fw {
+
 namespace {
 
-// Shared with the compare interrupts; the main loop changes them with
-// interrupts off.
-struct Wheel {
-  volatile uint16_t period;
-  volatile int8_t direction;  // +1 or -1: added to the position per step
-  volatile int32_t position;
-};
+using Wheel = StepWheel;
+Wheel& g_left = upright_step_left;
+Wheel& g_right = upright_step_right;
 
-Wheel g_left = {0, 1, 0};
-Wheel g_right = {0, 1, 0};
+// Called with interrupts off. Not inlined: four callers, 50 bytes each.
+__attribute__((noinline)) void fold(Wheel& wheel) {
+  const uint16_t pulses = wheel.pulses;
+  const uint16_t fresh = static_cast<uint16_t>(pulses - wheel.folded);
+  wheel.folded = pulses;
+  if (wheel.direction > 0) {
+    wheel.position += fresh;
+  } else {
+    wheel.position -= fresh;
+  }
+}
 
 // DIR high drives the wheel forward on both sides (the mirrored right motor
 // has one coil's leads swapped in the wiring, firmware/README.md).
@@ -34,6 +65,7 @@ void set_direction(uint8_t dir_pin, bool forward) {
 // Called with interrupts off.
 void apply(Wheel& wheel, const StepCommand& c, uint8_t dir_pin,
            volatile uint16_t& ocr, uint8_t interrupt_bit) {
+  fold(wheel);  // the pulses so far went the old way
   if (!c.running) {
     TIMSK1 &= static_cast<uint8_t>(~interrupt_bit);
     wheel.period = 0;
@@ -80,36 +112,13 @@ void stepper_command(const StepCommand& left, const StepCommand& right) {
   }
 }
 
-int32_t stepper_position_left() {
-  int32_t p;
-  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { p = g_left.position; }
-  return p;
-}
-
-int32_t stepper_position_right() {
-  int32_t p;
-  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) { p = g_right.position; }
-  return p;
+void stepper_positions(int32_t& left, int32_t& right) {
+  ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
+    fold(g_left);
+    fold(g_right);
+  }
+  left = g_left.position;  // only the main loop writes them
+  right = g_right.position;
 }
 
 }}  // namespace upright::fw
-
-using upright::fw::g_left;
-using upright::fw::g_right;
-namespace pins = upright::fw::pins;
-
-// STEP high, the bookkeeping (well over the A4988's 1 us minimum pulse width
-// at 16 MHz), STEP low.
-ISR(TIMER1_COMPA_vect) {
-  PORTD |= pins::kLeftStep;
-  OCR1A += g_left.period;
-  g_left.position += g_left.direction;
-  PORTD &= static_cast<uint8_t>(~pins::kLeftStep);
-}
-
-ISR(TIMER1_COMPB_vect) {
-  PORTD |= pins::kRightStep;
-  OCR1B += g_right.period;
-  g_right.position += g_right.direction;
-  PORTD &= static_cast<uint8_t>(~pins::kRightStep);
-}

@@ -23,7 +23,6 @@ void stepper_enable(bool on);
 void stepper_command(const StepCommand& left, const StepCommand& right);
 
 // Steps emitted since start, signed by direction (wheel positions).
-int32_t stepper_position_left();
-int32_t stepper_position_right();
+void stepper_positions(int32_t& left, int32_t& right);
 
 }}  // namespace upright::fw

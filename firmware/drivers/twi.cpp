@@ -47,9 +47,8 @@ TwiResult begin(uint8_t address, uint8_t reg) {
 
 // The burst in flight, shared with the TWI interrupt.
 struct Burst {
-  uint8_t* out;
-  uint8_t count;
-  uint8_t received;
+  uint8_t* out;        // the next byte's place
+  uint8_t remaining;   // bytes still to come
   uint8_t address;
   uint8_t reg;
   uint8_t phase;
@@ -69,16 +68,15 @@ inline __attribute__((always_inline)) void burst_end(uint8_t state) {
 }
 
 // ACK every byte but the last, which the master NACKs to end the read.
-inline __attribute__((always_inline)) void receive_next() {
-  TWCR = static_cast<uint8_t>(kGo | (g_burst.received + 1 < g_burst.count ? _BV(TWEA) : 0));
+inline __attribute__((always_inline)) void receive_next(uint8_t remaining) {
+  TWCR = remaining == 1 ? kGo : static_cast<uint8_t>(kGo | _BV(TWEA));
 }
 
 }  // namespace
 
 void twi_burst_start(uint8_t address, uint8_t reg, uint8_t* out, uint8_t count) {
   g_burst.out = out;
-  g_burst.count = count;
-  g_burst.received = 0;
+  g_burst.remaining = count;
   g_burst.address = address;
   g_burst.reg = reg;
   g_burst.phase = kStart;
@@ -87,6 +85,7 @@ void twi_burst_start(uint8_t address, uint8_t reg, uint8_t* out, uint8_t count) 
 }
 
 TwiBurst twi_burst_state() { return static_cast<TwiBurst>(g_burst_state); }
+const volatile uint8_t& twi_burst_state_byte() { return g_burst_state; }
 
 void twi_burst_abort(uint8_t bit_rate) {
   TWCR = _BV(TWINT) | _BV(TWEN) | _BV(TWSTO);
@@ -102,9 +101,13 @@ namespace {
 inline __attribute__((always_inline)) void on_twi_interrupt() {
   Burst& b = g_burst;
   if (b.phase == kReceiving) {  // 14 of the burst's 19 interrupts: first
-    b.out[b.received] = TWDR;
-    if (++b.received == b.count) return burst_end(kTwiBurstDone);
-    return receive_next();
+    uint8_t* out = b.out;
+    *out++ = TWDR;
+    b.out = out;
+    const uint8_t remaining = static_cast<uint8_t>(b.remaining - 1);
+    b.remaining = remaining;
+    if (remaining == 0) return burst_end(kTwiBurstDone);
+    return receive_next(remaining);
   }
   const bool nack = nacked(TWSR & 0xF8);
   switch (b.phase) {
@@ -132,7 +135,7 @@ inline __attribute__((always_inline)) void on_twi_interrupt() {
     default:  // kAddressRead
       if (nack) return burst_end(kTwiBurstFailed);
       b.phase = kReceiving;
-      receive_next();
+      receive_next(b.remaining);
       break;
   }
 }

@@ -33,7 +33,8 @@ TwiResult twi_read_registers(uint8_t address, uint8_t reg, uint8_t* out, uint8_t
 enum TwiBurst : uint8_t { kTwiBurstIdle = 0, kTwiBurstBusy, kTwiBurstDone, kTwiBurstFailed };
 void twi_burst_start(uint8_t address, uint8_t reg, uint8_t* out, uint8_t count);
 TwiBurst twi_burst_state();
-inline bool twi_burst_finished() { return twi_burst_state() != kTwiBurstBusy; }
+// The state's byte itself (a TwiBurst), written by the interrupt: to sleep on.
+const volatile uint8_t& twi_burst_state_byte();
 // Ends a burst that did not finish in time: STOP, and the TWI reset.
 void twi_burst_abort(uint8_t bit_rate);
 

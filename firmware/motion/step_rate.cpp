@@ -38,7 +38,14 @@ uint16_t reciprocal_fraction(uint16_t n) {
   const uint16_t left = flash_read_u16(&kReciprocal[index]);
   const uint16_t right = flash_read_u16(&kReciprocal[index + 1]);
   const uint16_t span = static_cast<uint16_t>(left - right);  // <= 1024
-  const uint16_t drop = static_cast<uint16_t>((static_cast<uint32_t>(span) * weight + 128) >> 8);
+  // (span * weight + 128) >> 8 from two 8 x 8 multiplies (the AVR's MUL)
+  // instead of a library 16 x 16 -> 32 call: the high byte's product is
+  // already whole units of 2^8.
+  const uint8_t span_high = static_cast<uint8_t>(span >> 8);
+  const uint8_t span_low = static_cast<uint8_t>(span);
+  const uint16_t high_part = static_cast<uint16_t>(static_cast<uint16_t>(span_high) * weight);
+  const uint16_t low_part = static_cast<uint16_t>(static_cast<uint16_t>(span_low) * weight);  // <= 65025
+  const uint16_t drop = static_cast<uint16_t>(high_part + (static_cast<uint16_t>(low_part + 128u) >> 8));
   return static_cast<uint16_t>(left - drop);
 }
 
