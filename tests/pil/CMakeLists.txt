@@ -13,7 +13,7 @@ add_custom_target(upright_pil_seed_firmware
 add_dependencies(upright_pil_seed_firmware upright)
 set_property(GLOBAL PROPERTY upright_pil_seed_elf ${_seed_elf})
 
-foreach(_suite firmware faults held_start equivalence live_tuning)
+foreach(_suite firmware faults held_start drive equivalence live_tuning)
   add_executable(upright_pil_${_suite}_tests test_pil_${_suite}.cpp)
   add_dependencies(upright_pil_${_suite}_tests upright_pil_seed_firmware)
   target_link_libraries(upright_pil_${_suite}_tests PRIVATE upright_board upright_faults upright_spec GTest::gtest_main)
@@ -24,11 +24,13 @@ foreach(_suite firmware faults held_start equivalence live_tuning)
     UPRIGHT_SEED_HARNESS="${_seed_harness}"
     UPRIGHT_SEED_DESIGN="${PROJECT_SOURCE_DIR}/generated/seed-robot/design.yaml")
 endforeach()
-# The held start against MIL, and the bit-exact check against the host build.
+# The held start and the drive against MIL, and the bit-exact check against the host build.
 target_link_libraries(upright_pil_held_start_tests PRIVATE upright_verify)
+target_link_libraries(upright_pil_drive_tests PRIVATE upright_verify)
 target_link_libraries(upright_pil_equivalence_tests PRIVATE upright_verify upright_sil_generated)
 gtest_discover_tests(upright_pil_firmware_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 gtest_discover_tests(upright_pil_held_start_tests PROPERTIES LABELS "pil" TIMEOUT 120)
+gtest_discover_tests(upright_pil_drive_tests PROPERTIES LABELS "pil;closed_loop" TIMEOUT 120)
 gtest_discover_tests(upright_pil_equivalence_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 gtest_discover_tests(upright_pil_live_tuning_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 gtest_discover_tests(upright_pil_faults_tests PROPERTIES LABELS "fault" TIMEOUT 120)
