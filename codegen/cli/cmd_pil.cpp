@@ -116,12 +116,13 @@ void write_csv(const std::string& path, const PilRun& run) {
   std::ofstream out(path);
   if (!out) throw Exit{2, "upright pil: cannot write " + path};
   out << "time_s,tilt_deg,tilt_rate_dps,wheel_left_rad,wheel_right_rad,wheel_rate_left_rad_s,"
-         "wheel_rate_right_rad_s,microsteps_left,microsteps_right,drivers_enabled\n";
+         "wheel_rate_right_rad_s,microsteps_left,microsteps_right,duty_left,duty_right,encoder_left,encoder_right,"
+         "drivers_enabled\n";
   for (const PilSample& s : run.trajectory)
-    out << fmt::format("{:.4f},{:.5f},{:.4f},{:.5f},{:.5f},{:.4f},{:.4f},{},{},{}\n", s.avr_time_s,
+    out << fmt::format("{:.4f},{:.5f},{:.4f},{:.5f},{:.5f},{:.4f},{:.4f},{},{},{:.4f},{:.4f},{},{},{}\n", s.avr_time_s,
                        s.tilt_rad * 180 / kPi, s.tilt_rate_rad_s * 180 / kPi, s.wheel_rad[0], s.wheel_rad[1],
-                       s.wheel_rate_rad_s[0], s.wheel_rate_rad_s[1], s.microsteps[0], s.microsteps[1],
-                       s.drivers_enabled ? 1 : 0);
+                       s.wheel_rate_rad_s[0], s.wheel_rate_rad_s[1], s.microsteps[0], s.microsteps[1], s.duty[0],
+                       s.duty[1], s.encoder_counts[0], s.encoder_counts[1], s.drivers_enabled ? 1 : 0);
 }
 
 double first_enabled_s(const PilRun& run) {

@@ -128,5 +128,25 @@ TEST(PilBoardPins, EncoderLinesFollowTheDcPlantsWheelsOneWindowLate) {
   EXPECT_GT(largest, 10);  // the wheels did turn while the robot toppled
 }
 
+// The TB6612's PWM from Timer0 in phase-correct mode, which simavr 1.6 does
+// not run: the board reads the duty from OCR0A/OCR0B (PwmDutyMeter).
+TEST(PilBoardPins, PhaseCorrectPwmDutyReachesTheMotors) {
+  const RobotSpec spec = load_spec(UPRIGHT_DC_SPEC);
+  PilOptions options;
+  options.seconds = 0.1;
+  options.uart.push_back({0.02, {'m', 64, 191}});
+  const PilRun run = run_pil(spec, test_firmware(), options);
+  int windows = 0;
+  for (const PilSample& s : run.trajectory) {
+    if (s.avr_time_s < 0.03) continue;  // the command has arrived and taken effect
+    ASSERT_TRUE(s.drivers_enabled) << s.avr_time_s;
+    EXPECT_NEAR(s.duty[0], 64 / 255.0, 1e-12) << s.avr_time_s;
+    EXPECT_NEAR(s.duty[1], 191 / 255.0, 1e-12) << s.avr_time_s;
+    ++windows;
+  }
+  EXPECT_GT(windows, 60);
+  EXPECT_GT(run.trajectory.back().wheel_rate_rad_s[0], 0);  // the motors turn the wheels forward
+}
+
 }  // namespace
 }  // namespace upright::test

@@ -34,3 +34,11 @@ gtest_discover_tests(upright_pil_drive_tests PROPERTIES LABELS "pil;closed_loop"
 gtest_discover_tests(upright_pil_equivalence_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 gtest_discover_tests(upright_pil_live_tuning_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 gtest_discover_tests(upright_pil_faults_tests PROPERTIES LABELS "fault" TIMEOUT 120)
+# The command as the issue states it, for both robots: the firmware balances
+# from 10 deg after a held start (exit status 1 when it falls or does not settle).
+foreach(_robot seed-robot dc-encoder-robot)
+  add_test(NAME pil.cli_${_robot}_balances_from_10deg
+    COMMAND $<TARGET_FILE:upright> pil ${PROJECT_SOURCE_DIR}/models/${_robot}.yaml --seconds 6 --initial-tilt-deg 10
+            --build-dir ${CMAKE_CURRENT_BINARY_DIR}/cli/${_robot})
+  set_tests_properties(pil.cli_${_robot}_balances_from_10deg PROPERTIES LABELS "pil;closed_loop" TIMEOUT 300)
+endforeach()

@@ -113,9 +113,72 @@ void PinLevel::on_change(avr_irq_t*, std::uint32_t value, void* param) {
   static_cast<PinLevel*>(param)->level_ = value ? 1 : 0;
 }
 
+namespace {
+// ATmega328P data-space addresses and bits of Timer0.
+constexpr std::uint16_t kTccr0a = 0x44, kTccr0b = 0x45, kOcr0a = 0x47, kOcr0b = 0x48;
+constexpr std::uint8_t kWgm00 = 1 << 0, kWgm01 = 1 << 1, kWgm02 = 1 << 3;
+constexpr std::uint8_t kCom0b0 = 1 << 4, kCom0b1 = 1 << 5, kCom0a0 = 1 << 6, kCom0a1 = 1 << 7;
+}  // namespace
+
+PwmDutyMeter::PwmDutyMeter(AvrMachine& machine, const AvrPin& pin)
+    : machine_(machine), pin_(machine, pin), window_start_(machine.cycle()), last_(machine.cycle()) {
+  if (pin.port == 'D' && pin.bit == 6) ocr_address_ = kOcr0a, com_bit1_ = kCom0a1;
+  if (pin.port == 'D' && pin.bit == 5) ocr_address_ = kOcr0b, com_bit1_ = kCom0b1;
+  if (!ocr_address_) return;
+  // Wrap simavr's own OCR0x handler, which still keeps the register.
+  auto& w = machine_.avr()->io[AVR_DATA_TO_IO(ocr_address_)].w;
+  simavr_write_ = w.c;
+  simavr_param_ = w.param;
+  w.c = write_ocr;
+  w.param = this;
+}
+
+bool PwmDutyMeter::phase_correct() const {
+  if (!ocr_address_) return false;
+  const std::uint8_t* d = machine_.avr()->data;
+  const std::uint8_t com0 = com_bit1_ == kCom0a1 ? kCom0a0 : kCom0b0;
+  const bool mode1 = (d[kTccr0a] & (kWgm00 | kWgm01)) == kWgm00 && !(d[kTccr0b] & kWgm02);
+  return mode1 && (d[kTccr0a] & com_bit1_) && !(d[kTccr0a] & com0);
+}
+
+double PwmDutyMeter::register_duty() const {
+  return phase_correct() ? machine_.avr()->data[ocr_address_] / 255.0 : 0.0;
+}
+
+void PwmDutyMeter::integrate_to(std::uint64_t now) {
+  duty_cycles_ += register_duty() * static_cast<double>(now - last_);
+  last_ = now;
+}
+
+void PwmDutyMeter::write_ocr(avr_t* avr, avr_io_addr_t address, std::uint8_t value, void* param) {
+  auto& self = *static_cast<PwmDutyMeter*>(param);
+  self.integrate_to(self.machine_.cycle());
+  if (self.simavr_write_) {
+    self.simavr_write_(avr, address, value, self.simavr_param_);
+  } else {
+    avr->data[address] = value;
+  }
+}
+
+double PwmDutyMeter::take_fraction() {
+  const std::uint64_t now = machine_.cycle();
+  const double pin_fraction = pin_.take_fraction();
+  if (!phase_correct()) {
+    window_start_ = last_ = now;
+    duty_cycles_ = 0;
+    return pin_fraction;
+  }
+  integrate_to(now);
+  const std::uint64_t window = now - window_start_;
+  const double fraction = window ? duty_cycles_ / static_cast<double>(window) : register_duty();
+  window_start_ = now;
+  duty_cycles_ = 0;
+  return fraction;
+}
+
 DcPinDecoder::DcPinDecoder(AvrMachine& machine, const DcPins& pins) {
   for (int i = 0; i < 2; ++i) {
-    pwm_[i] = std::make_unique<HighTimeMeter>(machine, pins.pwm[i]);
+    pwm_[i] = std::make_unique<PwmDutyMeter>(machine, pins.pwm[i]);
     in1_[i] = std::make_unique<PinLevel>(machine, pins.in1[i], 0);
     in2_[i] = std::make_unique<PinLevel>(machine, pins.in2[i], 0);
   }

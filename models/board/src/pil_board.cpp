@@ -64,6 +64,7 @@ class PilBoard::Impl {
   bool held_ = false;
   double plant_offset_s_ = 0;
   std::array<long, 2> step_offset_{};
+  std::array<double, 2> last_duty_{};  // DC: what the bridge gave over the last window
   ImuKinematics held_truth_;
 
   std::uint64_t window_cycles_ = 0;
@@ -222,7 +223,7 @@ void PilBoard::Impl::run_window() {
     for (int w = 0; w < 2; ++w) target[w] -= step_offset_[w];
     inputs.microstep_target = target;
   }
-  if (dc_) inputs.duty = dc_->take_duty();
+  if (dc_) inputs.duty = last_duty_ = dc_->take_duty();
   const StepResult step = plant_.step_to(end_s - plant_offset_s_, inputs);
   truth_ = plant_.imu_kinematics();
   twi_->advance_to(end_s, truth_);
@@ -260,7 +261,7 @@ double PilBoard::Impl::let_go_s(double end_s) const {
 
 // The robot in the hand: the sensor runs on gravity, pulses move nothing.
 void PilBoard::Impl::hold_window(double end_s) {
-  if (dc_) dc_->take_duty();
+  if (dc_) last_duty_ = dc_->take_duty();
   truth_ = held_truth_;
   twi_->advance_to(end_s, truth_);
   ++windows_done_;
@@ -292,6 +293,7 @@ void PilBoard::Impl::record_sample() {
     s.wheel_rad[w] = plant_.wheel_angle_rad(w);
     s.wheel_rate_rad_s[w] = plant_.wheel_rate_rad_s(w);
     if (encoders_[w]) s.encoder_counts[w] = encoders_[w]->emitted();
+    s.duty[w] = last_duty_[w];
   }
   if (stepper_) {
     s.microsteps = stepper_->positions();

@@ -113,6 +113,33 @@ class PinLevel {
 };
 
 // TB6612FNG inputs: signed duty per wheel (brake and coast both read as 0).
+// The PWM duty on OC0A (PD6) or OC0B (PD5) over the window. simavr 1.6's
+// ATmega328P has no Timer0 mode 1 (phase-correct PWM, TOP 0xFF: the mode the
+// firmware uses for its 31.4 kHz): in that mode its timer does not run and
+// the pins never move. There the duty is OCR0x / 255 (non-inverting), so the
+// meter integrates it over the firmware's OCR0x writes; in any other mode,
+// or on another pin, it counts the pin's own high time (simavr drives it).
+class PwmDutyMeter {
+ public:
+  PwmDutyMeter(AvrMachine& machine, const AvrPin& pin);
+  double take_fraction();
+
+ private:
+  static void write_ocr(avr_t* avr, avr_io_addr_t address, std::uint8_t value, void* param);
+  bool phase_correct() const;   // Timer0 in mode 1 with this output non-inverting
+  double register_duty() const;
+  void integrate_to(std::uint64_t now);
+
+  AvrMachine& machine_;
+  HighTimeMeter pin_;
+  std::uint16_t ocr_address_ = 0;  // 0: not a Timer0 output pin
+  std::uint8_t com_bit1_ = 0;      // COM0x1 in TCCR0A
+  avr_io_write_t simavr_write_ = nullptr;
+  void* simavr_param_ = nullptr;
+  std::uint64_t window_start_ = 0, last_ = 0;
+  double duty_cycles_ = 0;         // duty x cycles since window_start_ (register model)
+};
+
 class DcPinDecoder {
  public:
   DcPinDecoder(AvrMachine& machine, const DcPins& pins);
@@ -120,7 +147,7 @@ class DcPinDecoder {
   bool enabled() const { return standby_->level() == 1; }
 
  private:
-  std::array<std::unique_ptr<HighTimeMeter>, 2> pwm_;
+  std::array<std::unique_ptr<PwmDutyMeter>, 2> pwm_;
   std::array<std::unique_ptr<PinLevel>, 2> in1_, in2_;
   std::unique_ptr<PinLevel> standby_;
 };

@@ -8,6 +8,8 @@
  *   'e' n then n bytes -> each byte echoed as it arrives
  *   'a'            -> 'a' adc_lo adc_hi           (ADC channel 0, AVcc reference)
  *   'p'            -> 'p' after a debug-pin pulse of 1600 loop cycles
+ *   'm' a b        -> 'm'                         (TB6612 on, both bridges forward, Timer0
+ *                                                  phase-correct PWM: OCR0A = a on PD6, OCR0B = b on PD5)
  * status: 0 = acknowledged, 1 = NACK, 2 = timeout (TWINT never set).
  * Pins as in models/board/include/upright/board_pins.hpp: STEP PD2/PD4,
  * DIR PD3/PD5, ENABLE PB0 (low = on), debug PD7; UART at 115200 baud. */
@@ -189,6 +191,19 @@ int main(void) {
         uart_put('a');
         uart_put(v & 0xFF);
         uart_put(v >> 8);
+        break;
+      }
+      case 'm': {
+        uint8_t a = uart_get();
+        uint8_t b = uart_get();
+        DDRB |= _BV(PB0) | _BV(PB1) | _BV(PB2) | _BV(PB3) | _BV(PB4);
+        PORTB = (uint8_t)((PORTB | _BV(PB0) | _BV(PB2) | _BV(PB4)) & ~(_BV(PB1) | _BV(PB3)));
+        DDRD |= _BV(PD5) | _BV(PD6);
+        OCR0A = a;
+        OCR0B = b;
+        TCCR0A = _BV(COM0A1) | _BV(COM0B1) | _BV(WGM00); /* mode 1: phase-correct, TOP 0xFF */
+        TCCR0B = _BV(CS00);
+        uart_put('m');
         break;
       }
       case 'p':
