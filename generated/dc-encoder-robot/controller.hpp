@@ -29,11 +29,11 @@ struct Inputs {
 };
 
 struct Outputs {
-  int32_t duty_left;            // full duty x 2^-24, range -1..1 1, error <= 0.000300675 1
+  int32_t duty_left;            // full duty x 2^-24, range -1..1 1, error <= 0.000300892 1
   int32_t duty_right;
 
-  int32_t tilt;                 // rad x 2^-24, range -46.7981..46.7981 rad, error <= 6.29268e-06 rad
-  int32_t tilt_setpoint;        // rad x 2^-24, range -0.226893..0.226893 rad, error <= 6.45848e-05 rad
+  int32_t tilt;                 // rad x 2^-24, range -46.7981..46.7981 rad, error <= 6.57719e-06 rad
+  int32_t tilt_setpoint;        // rad x 2^-24, range -0.226893..0.226893 rad, error <= 6.44062e-05 rad
   bool motors_enabled;
 };
 
@@ -61,22 +61,23 @@ struct GainPercents {
 struct State {
   int32_t gyro_bias;            // calibrated pitch-rate bias, in the rate format
   int32_t bias_to_tilt;         // its share of each tilt step (alpha dt bias), tilt x 2^-8
-  int32_t tilt;                 // rad x 2^-24, range -46.7981..46.7981 rad, error <= 6.29268e-06 rad
+  int32_t tilt;                 // rad x 2^-24, range -46.7981..46.7981 rad, error <= 6.57719e-06 rad
   uint8_t tilt_low;             // the tilt's next 8 bits (the filter accumulates 40 bits)
-  int32_t tilt_rate;            // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 5.07508e-07 rad/s
-  int32_t speed_integral;       // rad x 2^-24, range -0.226893..0.226893 rad, error <= 1.41983e-07 rad
-  int32_t angle_integral;       // count/step x 2^-16, range -33.6364..33.6364 rad/s, error <= 0.000115973 rad/s
-  int32_t wheel_speed;          // count/step x 2^-16, range -33.6364..33.6364 rad/s, error <= 0.0113546 rad/s
+  int32_t tilt_rate;            // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 9.01084e-07 rad/s
+  int32_t speed_integral;       // rad x 2^-24, range -0.226893..0.226893 rad, error <= 2.16426e-07 rad
+  int32_t angle_integral;       // count/step x 2^-16, range -33.6364..33.6364 rad/s, error <= 0.000116069 rad/s
+  int32_t wheel_speed;          // count/step x 2^-16, range -33.6364..33.6364 rad/s, error <= 0.0113725 rad/s
   int32_t wheel_speed_left;     // count/step x 2^-16, range -138.04..138.04 rad/s, error <= 0.000478828 rad/s
   int32_t wheel_speed_right;
   int32_t last_counts_left;     // encoder counts at the last step
   int32_t last_counts_right;
-  int32_t motor_integral_left;  // full duty x 2^-24, range -1..1 1, error <= 2.93143e-06 1
+  int32_t motor_integral_left;  // full duty x 2^-24, range -1..1 1, error <= 2.96331e-06 1
   int32_t motor_integral_right;
-  int32_t motor_error_left;     // count/step x 2^-16, range -180.577..180.578 rad/s, error <= 0.0118919 rad/s
+  int32_t motor_error_left;     // count/step x 2^-16, range -180.577..180.578 rad/s, error <= 0.0119007 rad/s
   int32_t motor_error_right;
-  int32_t speed_command;        // count/step of wheel x 2^-16, range -0.5..0.5 m/s, error <= 1.74598e-06 m/s
-  int32_t turn_command;         // count/step of wheel difference x 2^-16, range -3.1416..3.1416 rad/s, error <= 2.06373e-05 rad/s
+  int32_t speed_command;        // count/step of wheel x 2^-16, range -0.5..0.5 m/s, error <= 1.47569e-06 m/s
+  int32_t turn_command;         // count/step of wheel difference x 2^-16, range -3.1416..3.1416 rad/s, error <= 1.7433e-05 rad/s
+
   uint16_t command_age_steps;
   bool armed;
   bool started;                 // the first step seeds the filter from the accelerometer

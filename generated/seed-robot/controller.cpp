@@ -6,9 +6,9 @@
 // seed-robot: one function per block of the reference controller
 // (codegen/controller/src/reference_controller.cpp), in the arithmetic an
 // 8-bit AVR does cheaply: every product is built from 16 x 16 -> 32-bit
-// multiplies (mul_hi, mul16_hi), every shift is by whole bytes (or one or two
-// bits), nothing is wider than 32 bits and the step has no division. Every
-// range and error bound is proved by the generator (manifest.json); every
+// multiplies (mul_hi, mul16_hi), every gain's shift is by whole bytes (a
+// left one by at most two more doublings), nothing is wider than 32 bits and
+// the step has no division. Every range and error bound is proved by the generator (manifest.json); every
 // clamp is a declared saturation site.
 #include "controller.hpp"
 
@@ -45,31 +45,225 @@ inline T opaque(T x) {
   return x;
 }
 
-inline int32_t mul_ss(int16_t a, int16_t b) { return (int32_t)a * (int32_t)b; }
-inline int32_t mul_su(int16_t a, uint16_t b) { return (int32_t)a * (int32_t)(uint32_t)b; }
-inline uint32_t mul_uu(uint16_t a, uint16_t b) { return (uint32_t)a * (uint32_t)b; }
+// The three exact 16 x 16 -> 32-bit products everything else is built from.
+// On the AVR each is four hardware MULs inline: libgcc's __mulhisi3 family
+// costs a call and a nested call each, and -Os does not inline it. MULS and
+// MULSU read r16..r23 (constraint "a"); MUL leaves its product in r1:r0, and
+// r1 is avr-gcc's zero register, cleared again at the end. After a MULSU or
+// MULS the carry is the product's sign bit: sbc of the zero byte extends it.
+// Elsewhere (SIL on the host) plain C computes the same exact products.
+#define UPRIGHT_ALWAYS_INLINE __attribute__((always_inline)) inline
+#if defined(__AVR__)
+UPRIGHT_ALWAYS_INLINE int32_t mul_ss(int16_t a, int16_t b) {
+  int32_t p;
+  uint8_t zero;
+  asm("clr %[z]\n\t"
+      "mul %A[a], %A[b]\n\t"  // a_lo b_lo
+      "movw %A[p], r0\n\t"
+      "muls %B[a], %B[b]\n\t"  // a_hi b_hi
+      "movw %C[p], r0\n\t"
+      "mulsu %B[a], %A[b]\n\t"  // a_hi b_lo, signed
+      "sbc %D[p], %[z]\n\t"
+      "add %B[p], r0\n\t"
+      "adc %C[p], r1\n\t"
+      "adc %D[p], %[z]\n\t"
+      "mulsu %B[b], %A[a]\n\t"  // b_hi a_lo, signed
+      "sbc %D[p], %[z]\n\t"
+      "add %B[p], r0\n\t"
+      "adc %C[p], r1\n\t"
+      "adc %D[p], %[z]\n\t"
+      "clr r1"
+      : [p] "=&r"(p), [z] "=&r"(zero)
+      : [a] "a"(a), [b] "a"(b));
+  return p;
+}
 
-// x * k / 2^32 from three 16 x 16 products; the low x low product and the two
-// floors are dropped, so the result is at most 3 below the exact value.
+UPRIGHT_ALWAYS_INLINE int32_t mul_su(int16_t a, uint16_t b) {
+  int32_t p;
+  uint8_t zero;
+  asm("clr %[z]\n\t"
+      "mul %A[a], %A[b]\n\t"  // a_lo b_lo
+      "movw %A[p], r0\n\t"
+      "mulsu %B[a], %B[b]\n\t"  // a_hi b_hi, signed
+      "movw %C[p], r0\n\t"
+      "mulsu %B[a], %A[b]\n\t"  // a_hi b_lo, signed
+      "sbc %D[p], %[z]\n\t"
+      "add %B[p], r0\n\t"
+      "adc %C[p], r1\n\t"
+      "adc %D[p], %[z]\n\t"
+      "mul %B[b], %A[a]\n\t"  // b_hi a_lo, unsigned
+      "add %B[p], r0\n\t"
+      "adc %C[p], r1\n\t"
+      "adc %D[p], %[z]\n\t"
+      "clr r1"
+      : [p] "=&r"(p), [z] "=&r"(zero)
+      : [a] "a"(a), [b] "a"(b));
+  return p;
+}
+
+UPRIGHT_ALWAYS_INLINE uint32_t mul_uu(uint16_t a, uint16_t b) {
+  uint32_t p;
+  uint8_t zero;
+  asm("clr %[z]\n\t"
+      "mul %A[a], %A[b]\n\t"
+      "movw %A[p], r0\n\t"
+      "mul %B[a], %B[b]\n\t"
+      "movw %C[p], r0\n\t"
+      "mul %B[a], %A[b]\n\t"
+      "add %B[p], r0\n\t"
+      "adc %C[p], r1\n\t"
+      "adc %D[p], %[z]\n\t"
+      "mul %B[b], %A[a]\n\t"
+      "add %B[p], r0\n\t"
+      "adc %C[p], r1\n\t"
+      "adc %D[p], %[z]\n\t"
+      "clr r1"
+      : [p] "=&r"(p), [z] "=&r"(zero)
+      : [a] "r"(a), [b] "r"(b));
+  return p;
+}
+#else
+UPRIGHT_ALWAYS_INLINE int32_t mul_ss(int16_t a, int16_t b) { return (int32_t)a * (int32_t)b; }
+UPRIGHT_ALWAYS_INLINE int32_t mul_su(int16_t a, uint16_t b) { return (int32_t)a * (int32_t)(uint32_t)b; }
+UPRIGHT_ALWAYS_INLINE uint32_t mul_uu(uint16_t a, uint16_t b) { return (uint32_t)a * (uint32_t)b; }
+#endif
+
+// x * k / 2^32 from three 16 x 16 products: x_hi k_hi + floor(x_hi k_lo /
+// 2^16) + floor(k_hi x_lo / 2^16). The low x low product and the two floors
+// are dropped, so the result is at most 3 below the exact value.
+#if defined(__AVR__)
+// On the AVR one routine (about 100 bytes, 66 cycles with its RET) serves
+// every call site: inline, each copy cost about 200 bytes of flash. It keeps
+// avr-gcc's calling convention (x in r25:r22, k in r21:r18, result in
+// r25:r22) and touches only call-clobbered registers, so it has no register
+// saves of its own. MULS/MULSU read r16..r23 only: x_hi moves to r23:r22
+// once x_lo is used up. r31 is a zero byte until the end.
+extern "C" int32_t upright_mul_hi(int32_t x, int32_t k);
+asm(".pushsection .text.upright_mul_hi,\"ax\",@progbits\n"
+    "upright_mul_hi:\n\t"
+    "clr r31\n\t"
+    // floor(k_hi x_lo / 2^16) -> r27:r26, its byte 1 in r30
+    "mul r20, r22\n\t"
+    "mov r30, r1\n\t"
+    "mulsu r21, r23\n\t"
+    "movw r26, r0\n\t"
+    "mulsu r21, r22\n\t"
+    "sbc r27, r31\n\t"
+    "add r30, r0\n\t"
+    "adc r26, r1\n\t"
+    "adc r27, r31\n\t"
+    "mul r23, r20\n\t"
+    "add r30, r0\n\t"
+    "adc r26, r1\n\t"
+    "adc r27, r31\n\t"
+    // floor(x_hi k_lo / 2^16) -> r25:r24, x_hi now in r23:r22
+    "movw r22, r24\n\t"
+    "mul r22, r18\n\t"
+    "mov r30, r1\n\t"
+    "mulsu r23, r19\n\t"
+    "movw r24, r0\n\t"
+    "mulsu r23, r18\n\t"
+    "sbc r25, r31\n\t"
+    "add r30, r0\n\t"
+    "adc r24, r1\n\t"
+    "adc r25, r31\n\t"
+    "mul r19, r22\n\t"
+    "add r30, r0\n\t"
+    "adc r24, r1\n\t"
+    "adc r25, r31\n\t"
+    // their sum, 24 bits -> r30:r25:r24 (each sign-extended)
+    "clr r30\n\t"
+    "sbrc r25, 7\n\t"
+    "com r30\n\t"
+    "add r24, r26\n\t"
+    "adc r25, r27\n\t"
+    "adc r30, r31\n\t"
+    "sbrc r27, 7\n\t"
+    "dec r30\n\t"
+    // x_hi k_hi -> r27:r26:r19:r18
+    "mul r22, r20\n\t"
+    "movw r18, r0\n\t"
+    "muls r23, r21\n\t"
+    "movw r26, r0\n\t"
+    "mulsu r23, r20\n\t"
+    "sbc r27, r31\n\t"
+    "add r19, r0\n\t"
+    "adc r26, r1\n\t"
+    "adc r27, r31\n\t"
+    "mulsu r21, r22\n\t"
+    "sbc r27, r31\n\t"
+    "add r19, r0\n\t"
+    "adc r26, r1\n\t"
+    "adc r27, r31\n\t"
+    // plus the sign-extended sum -> r25:r22
+    "sbrc r30, 7\n\t"
+    "com r31\n\t"
+    "add r18, r24\n\t"
+    "adc r19, r25\n\t"
+    "adc r26, r30\n\t"
+    "adc r27, r31\n\t"
+    "movw r22, r18\n\t"
+    "movw r24, r26\n\t"
+    "clr r1\n\t"
+    "ret\n"
+    ".popsection");
+
+inline int32_t mul_hi(int32_t x, int32_t k) { return upright_mul_hi(x, k); }
+
+// x * k / 2^16, at most 1 below the exact value: mul_hi of x * 2^16, whose
+// zero lower half makes it x k_hi + floor(x k_lo / 2^16) exactly.
+inline int32_t mul16_hi(int16_t x, int32_t k) {
+  return upright_mul_hi((int32_t)((uint32_t)(uint16_t)x << 16), k);
+}
+#else
 inline int32_t mul_hi(int32_t x, int32_t k) {
   Halves hx, hk;
   hx.whole = x;
   hk.whole = k;
-  const int16_t x_hi = opaque(hx.half.hi);
-  return mul_ss(x_hi, hk.half.hi) + (mul_su(x_hi, hk.half.lo) >> 16) + (mul_su(hk.half.hi, opaque(hx.half.lo)) >> 16);
+  return mul_ss(hx.half.hi, hk.half.hi) + (mul_su(hx.half.hi, hk.half.lo) >> 16) +
+         (mul_su(hk.half.hi, hx.half.lo) >> 16);
 }
 
 // x * k / 2^16 from two 16 x 16 products; at most 1 below the exact value.
 inline int32_t mul16_hi(int16_t x, int32_t k) {
   Halves hk;
   hk.whole = k;
-  const int16_t x16 = opaque(x);
-  return mul_ss(x16, hk.half.hi) + (mul_su(x16, hk.half.lo) >> 16);
+  return mul_ss(x, hk.half.hi) + (mul_su(x, hk.half.lo) >> 16);
+}
+#endif
+
+// x * c for a 16-bit c where the product fits int32: x's lower half times c
+// (16 x 16 -> 32) plus its upper half times c in the upper 16 bits (16 x 16
+// -> 16, inline MULs; 1u keeps it unsigned, modulo 2^16 on either int
+// width). Equal to x * c.
+UPRIGHT_ALWAYS_INLINE int32_t mul_by16(int32_t x, int16_t c) {
+  Halves h;
+  h.whole = x;
+  return (int32_t)((uint32_t)mul_su(c, h.half.lo) + ((uint32_t)(uint16_t)(1u * h.half.hi * c) << 16));
 }
 
-// v / 2^s (floor) for s >= 0, v * 2^-s for s < 0; s is a constant, so this
-// folds to byte moves.
-inline int32_t shift(int32_t v, int8_t s) { return s >= 0 ? v >> s : v * ((int32_t)1 << -s); }
+// u * 2^n by up to three doublings, unrolled (avr-gcc -Os loops on a count
+// above one); larger n by the plain shift.
+UPRIGHT_ALWAYS_INLINE uint32_t doubled(uint32_t u, int8_t n) {
+  if (n > 3) return u << n;
+  if (n >= 1) u = opaque(u + u);
+  if (n >= 2) u = opaque(u + u);
+  if (n >= 3) u = opaque(u + u);
+  return u;
+}
+
+// v / 2^s (floor) for s >= 0, v * 2^-s for s < 0; s is a constant. avr-gcc
+// moves whole bytes but loops once per bit of the rest, so the bytes go
+// first (opaque keeps it from merging the two shifts again); the result is
+// that of the single shift. The generator picks right shifts of whole bytes.
+UPRIGHT_ALWAYS_INLINE int32_t shift(int32_t v, int8_t s) {
+  if (s >= 16) return opaque(v >> 16) >> (s - 16);
+  if (s >= 8) return opaque(v >> 8) >> (s - 8);
+  if (s >= 0) return v >> s;
+  if (s <= -16) return (int32_t)doubled(opaque((uint32_t)v << 16), (int8_t)(-s - 16));
+  if (s <= -8) return (int32_t)doubled(opaque((uint32_t)v << 8), (int8_t)(-s - 8));
+  return (int32_t)doubled((uint32_t)v, (int8_t)-s);
+}
 
 inline int32_t clamp(int32_t x, int32_t limit, uint8_t site) {
   if (x > limit) {
@@ -87,59 +281,95 @@ inline int32_t abs32(int32_t x) { return x < 0 ? -x : x; }
 
 // ---------------------------------------------------------------- atan2
 
-// 2^31 / d for d in [2^15, 2^16): the line 48/17 - 32/17 x (x = d / 2^16,
-// within 1/17) refined by one Newton step; the caller measures what is left.
+// The two tables live in flash on the AVR (read with LPM through Z, as
+// avr-libc's pgm_read_word does), in memory elsewhere.
+#if defined(__AVR__)
+#define UPRIGHT_FLASH __attribute__((__progmem__))
+inline uint16_t table_word(const uint16_t* entry) {
+  uint16_t word;
+  asm("lpm %A0, Z+\n\t"
+      "lpm %B0, Z"
+      : "=r"(word), "+z"(entry));
+  return word;
+}
+#else
+#define UPRIGHT_FLASH
+inline uint16_t table_word(const uint16_t* entry) { return *entry; }
+#endif
+
+// 2^31 / d at d = 2^15 + 2^10 i, rounded; the first (2^16) held at 65535.
+const uint16_t kReciprocalTable[33] UPRIGHT_FLASH = {
+    65535, 63550, 61681, 59919, 58254, 56680, 55188, 53773, 52429, 51150, 49932, 48771,
+    47663, 46603, 45590, 44620, 43691, 42799, 41943, 41121, 40330, 39569, 38836, 38130,
+    37449, 36792, 36158, 35545, 34953, 34380, 33825, 33288, 32768
+};
+
+// g(t) = t - atan(t) at t = i / 256 up to just past 5/11, Q21, rounded.
+const uint16_t kAtanExcessTable[118] UPRIGHT_FLASH = {
+    0, 0, 0, 1, 3, 5, 9, 14, 21, 30, 42, 55,
+    72, 91, 114, 140, 170, 204, 242, 285, 332, 384, 442, 505,
+    573, 647, 728, 815, 908, 1008, 1116, 1230, 1353, 1483, 1621, 1767,
+    1921, 2084, 2257, 2438, 2628, 2828, 3038, 3258, 3488, 3728, 3979, 4241,
+    4513, 4797, 5092, 5399, 5718, 6048, 6391, 6746, 7114, 7495, 7888, 8295,
+    8715, 9148, 9595, 10056, 10531, 11020, 11523, 12041, 12573, 13121, 13683, 14260,
+    14853, 15461, 16085, 16725, 17380, 18052, 18740, 19444, 20164, 20902, 21655, 22426,
+    23214, 24019, 24841, 25680, 26537, 27412, 28304, 29214, 30142, 31088, 32052, 33035,
+    34035, 35055, 36092, 37149, 38224, 39318, 40431, 41562, 42713, 43883, 45073, 46281,
+    47509, 48757, 50024, 51310, 52617, 53943, 55288, 56654, 58039, 59445
+};
+
+// About 2^31 / d for d in [2^15, 2^16): the chord between the two entries
+// around d (within 2.5e-4 relative); the caller measures what is left.
 uint16_t reciprocal(uint16_t d) {
-  const uint16_t r0 = opaque((uint16_t)(kRecipSeedA - (uint16_t)(mul_uu(d, kRecipSeedB) >> 16)));
-  const int32_t e = (int32_t)(kTwoPow31 - mul_uu(d, r0));  // 2^31 (1 - d r0 / 2^31)
-  const int32_t r1 = r0 + (mul_su(opaque((int16_t)(e >> 16)), r0) >> 16) * 2;
-  return r1 > 65535 ? (uint16_t)65535 : (uint16_t)r1;
+  const uint8_t i = (uint8_t)((d >> 10) & 31);
+  const uint16_t r_lo = table_word(&kReciprocalTable[i]);
+  const uint16_t drop = (uint16_t)(r_lo - table_word(&kReciprocalTable[i + 1]));
+  const uint8_t f = (uint8_t)(d >> 2);  // d's place in its segment, Q8 (a 16-bit shift by 6 loops)
+  return (uint16_t)(r_lo - (uint16_t)(mul_uu(drop, f) >> 8));
 }
 
-// n / d in Q33 for 0 <= n <= d, d in [2^15, 2^16) and n / d <= 5/11: the
-// reciprocal's residual eps is measured exactly and n / d = n r (1 + eps +
-// eps^2 + ...) corrected to second order.
-uint32_t ratio_q33(uint16_t n, uint16_t d) {
+// n / d in Q31 for 0 <= n <= 5/11 d, d in [2^15, 2^16): t0 = n r is
+// n / d (1 - eps) with eps = 1 - d r / 2^31 measured exactly; t0 (1 + eps)
+// leaves eps^2 (below 3e-8).
+uint32_t ratio_q31(uint16_t n, uint16_t d) {
   const uint16_t r = reciprocal(d);
   const int16_t eps = (int16_t)((int32_t)(kTwoPow31 - mul_uu(d, r)) >> 8);  // Q23
-  const int16_t series = (int16_t)(eps + (mul_ss(eps, eps) >> 24) * 2);     // eps + eps^2, Q23
-  const uint32_t t0 = mul_uu(n, r);                                          // Q31
-  const int32_t correction = mul_su(series, opaque((uint16_t)(t0 >> 16))) >> 8;      // Q30
-  return (uint32_t)((int32_t)t0 + correction * 2) << 2;
+  const uint32_t t0 = mul_uu(n, r);
+  const int32_t correction = mul_su(eps, opaque((uint16_t)(t0 >> 16))) >> 8;  // Q30
+  return t0 + (uint32_t)(correction * 2);
 }
 
-// atan(t) for t = t_q33 / 2^33 in [0, 5/11], Q32: t + t Q(t^2), with Q a
-// polynomial in v^2 (v = 2t, Q16) evaluated by Horner in Q18.
-uint32_t atan_small(uint32_t t_q33) {
-  const uint16_t v = opaque((uint16_t)(t_q33 >> 16));
-  const uint16_t v2 = opaque((uint16_t)((mul_uu(v, v) + 0x8000u) >> 16));
-  int16_t q = kAtanC4;
-  q = (int16_t)(kAtanC3 + (int16_t)((mul_su(q, v2) + 0x8000) >> 16));
-  q = (int16_t)(kAtanC2 + (int16_t)((mul_su(q, v2) + 0x8000) >> 16));
-  q = (int16_t)(kAtanC1 + (int16_t)((mul_su(q, v2) + 0x8000) >> 16));
-  q = (int16_t)(kAtanC0 + (int16_t)((mul_su(q, v2) + 0x8000) >> 16));
-  return (t_q33 >> 1) + (uint32_t)(mul_su(q, v) >> 3);
+// atan(t) for t = t_q31 / 2^31 in [0, 5/11], Q32: t minus the chord of g
+// between t = i / 256 and (i + 1) / 256.
+uint32_t atan_small(uint32_t t_q31) {
+  Halves h;
+  h.whole = (int32_t)t_q31;
+  const uint8_t i = (uint8_t)((uint16_t)h.half.hi >> 7);                    // t_q31 >> 23
+  const uint16_t f = (uint16_t)(opaque((uint16_t)(t_q31 >> 8)) << 1);  // t's place in the segment, Q16
+  const uint16_t g_lo = table_word(&kAtanExcessTable[i]);
+  const uint16_t rise = (uint16_t)(table_word(&kAtanExcessTable[i + 1]) - g_lo);
+  const uint16_t g = (uint16_t)(g_lo + (uint16_t)(mul_uu(rise, f) >> 16));  // Q21
+  return (t_q31 << 1) - (uint32_t)shift(g, -11);
 }
 
 // Tilt from gravity, atan2(-accel_x, accel_z), in the tilt format. Octant
 // reduction to n <= d, then pi/4 - atan((d - n) / (d + n)) above 3/8 keeps
 // the ratio at most 5/11; d is normalised to 16 bits (the ratio is unchanged).
+// Magnitudes are 16-bit (|-32768| fits); n = d (and 0 = 0) reflect to a
+// zero ratio.
 int32_t accel_tilt(int16_t accel_x, int16_t accel_z) {
-  const int32_t y = -(int32_t)accel_x;
-  const int32_t x = accel_z;
-  const uint16_t ay = (uint16_t)(y < 0 ? -y : y);
-  const uint16_t ax = (uint16_t)(x < 0 ? -x : x);
-  if (ay == 0 && ax == 0) return 0;
+  const uint16_t ay = accel_x < 0 ? (uint16_t)(0u - (uint16_t)accel_x) : (uint16_t)accel_x;
+  const uint16_t ax = accel_z < 0 ? (uint16_t)(0u - (uint16_t)accel_z) : (uint16_t)accel_z;
   const bool swap = ay > ax;
   uint16_t n = swap ? ax : ay;
   uint16_t d = swap ? ay : ax;
-  uint32_t octant;  // angle in [0, pi/4], Q32
-  if (n == d) {
-    octant = kQuarterPiQ32;
-  } else {
-    const bool reflect = mul_uu(n, 8) > mul_uu(d, 3);  // n / d > 3/8
+  // n / d > 3/8, i.e. n > floor(3 d / 8) = floor((d + floor(d / 2)) / 4);
+  // d <= 2^15 keeps d + d / 2 in 16 bits.
+  const bool reflect = n > (uint16_t)((uint16_t)(d + (d >> 1)) >> 2);
+  uint32_t a = 0;  // atan of the reduced ratio, Q32
+  if (n != d) {
     if (reflect) {
-      const uint16_t sum = (uint16_t)(d + n);
+      const uint16_t sum = (uint16_t)(d + n);  // below 2^16: n < d <= 2^15
       n = (uint16_t)(d - n);
       d = sum;
     }
@@ -151,12 +381,12 @@ int32_t accel_tilt(int16_t accel_x, int16_t accel_z) {
       d = (uint16_t)(d << 1);
       n = (uint16_t)(n << 1);
     }
-    const uint32_t a = atan_small(ratio_q33(n, d));
-    octant = reflect ? kQuarterPiQ32 - a : a;
+    a = atan_small(ratio_q31(n, d));
   }
+  const uint32_t octant = reflect ? kQuarterPiQ32 - a : a;  // angle in [0, pi/4], Q32
   int32_t angle = (int32_t)(octant >> kOctantToTiltShift);
   if (swap) angle = kHalfPi - angle;
-  if (x < 0) angle = kPi - angle;
+  if (accel_z < 0) angle = kPi - angle;
   if (accel_x >= 0) angle = -angle;  // y <= 0: atan2(-0.0, x < 0) is -pi
   return angle;
 }
@@ -169,7 +399,7 @@ int32_t accel_tilt(int16_t accel_x, int16_t accel_z) {
 // rate is low-passed for the D term.
 void update_tilt_estimate(State& s, const Inputs& in) {
   const int32_t measured = accel_tilt(in.accel_x, in.accel_z);
-  const int32_t rate = mul_ss(in.gyro_y, kRateScale) - s.gyro_bias;  // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 5.13356e-07 rad/s
+  const int32_t rate = mul_ss(in.gyro_y, kRateScale) - s.gyro_bias;  // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 8.69665e-07 rad/s
   if (!s.started) {
     s.tilt = measured;
     s.tilt_low = 0;
@@ -178,8 +408,8 @@ void update_tilt_estimate(State& s, const Inputs& in) {
   }
   const int32_t step = shift(mul_hi(measured - s.tilt, kFilterBlend), kFilterBlendShift) +
                        shift(mul16_hi(in.gyro_y, kRateToTilt), kRateToTiltShift) - s.bias_to_tilt;  // tilt x 2^-8
-  const int16_t low = (int16_t)(s.tilt_low + (int16_t)(step & 0xFF));
-  s.tilt += (step >> 8) + (low >> 8);
+  const uint16_t low = (uint16_t)(s.tilt_low + (uint8_t)step);  // 0..510: its bit 8 carries
+  s.tilt += (step >> 8) + (uint8_t)(low >> 8);
   s.tilt_low = (uint8_t)low;
   s.tilt_rate += shift(mul_hi(rate - s.tilt_rate, kRateLowpass), kRateLowpassShift);
 }
@@ -195,12 +425,15 @@ void update_command(State& s, const Inputs& in) {
                             kSiteMaxSpeedCommand);
     s.turn_command = clamp(shift(mul16_hi(turn, kTurnCommandScale), kTurnCommandScaleShift), kMaxTurnCommand,
                            kSiteMaxTurnCommand);
+    // The turn's share of each step rate changes only with the command.
+    s.turn_step_rate = mul_by16(shift(s.turn_command, kWheelToStepRateShift), kWheelToStepRate);
   } else if (s.command_age_steps < kLinkTimeoutSteps) {
     ++s.command_age_steps;
   }
   if (s.command_age_steps >= kLinkTimeoutSteps) {
     s.speed_command = 0;
     s.turn_command = 0;
+    s.turn_step_rate = 0;
   }
 }
 
@@ -232,10 +465,12 @@ int32_t angle_loop(State& s, int32_t tilt_setpoint) {
 
 
 // Wheel speed in counts per control step times the control rate is the step
-// rate: an integer product after the shift to the step rate's 2^-16.
+// rate: an integer product after the shift to the step rate's 2^-16; the
+// turn's share was formed with the command.
 void motor_outputs(State& s, int32_t forward, Outputs& out) {
-  out.step_rate_left = shift(forward - s.turn_command, kWheelToStepRateShift) * kWheelToStepRate;
-  out.step_rate_right = shift(forward + s.turn_command, kWheelToStepRateShift) * kWheelToStepRate;
+  const int32_t forward_rate = mul_by16(shift(forward, kWheelToStepRateShift), kWheelToStepRate);
+  out.step_rate_left = forward_rate - s.turn_step_rate;
+  out.step_rate_right = forward_rate + s.turn_step_rate;
 }
 
 // After a fall: everything but the filter, the link state and the counters.
@@ -298,14 +533,18 @@ Outputs step(State& s, const Inputs& in) {
   s.started = true;
   if (s.armed && tilt_abs > kFallCutoff) disarm(s);
   if (!s.armed && tilt_abs < kRearmTilt) s.armed = true;
-  Outputs out = Outputs();
-  if (s.armed) {
-    const int32_t tilt_setpoint = speed_loop(s);
-    motor_outputs(s, angle_loop(s, tilt_setpoint), out);
-    out.tilt_setpoint = tilt_setpoint;
-    out.motors_enabled = true;
-  }
+  Outputs out;  // every field set below (clearing the whole struct costs a loop)
   out.tilt = s.tilt;
+  out.motors_enabled = s.armed;
+  if (s.armed) {
+    out.tilt_setpoint = speed_loop(s);
+    motor_outputs(s, angle_loop(s, out.tilt_setpoint), out);
+  } else {
+    out.tilt_setpoint = 0;
+
+    out.step_rate_left = 0;
+    out.step_rate_right = 0;
+  }
   return out;
 }
 

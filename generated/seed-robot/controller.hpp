@@ -30,10 +30,10 @@ struct Inputs {
 
 struct Outputs {
 
-  int32_t step_rate_left;       // Hz x 2^-16, range -23386.7..23386.7 Hz, error <= 0.220535 Hz; positive drives forward
+  int32_t step_rate_left;       // Hz x 2^-16, range -23386.7..23386.7 Hz, error <= 0.186646 Hz; positive drives forward
   int32_t step_rate_right;
-  int32_t tilt;                 // rad x 2^-24, range -14.872..14.872 rad, error <= 4.43597e-06 rad
-  int32_t tilt_setpoint;        // rad x 2^-24, range -0.226893..0.226893 rad, error <= 4.13144e-07 rad
+  int32_t tilt;                 // rad x 2^-24, range -14.872..14.872 rad, error <= 3.42429e-06 rad
+  int32_t tilt_setpoint;        // rad x 2^-24, range -0.226893..0.226893 rad, error <= 5.15951e-07 rad
   bool motors_enabled;
 };
 
@@ -61,15 +61,16 @@ struct GainPercents {
 struct State {
   int32_t gyro_bias;            // calibrated pitch-rate bias, in the rate format
   int32_t bias_to_tilt;         // its share of each tilt step (alpha dt bias), tilt x 2^-8
-  int32_t tilt;                 // rad x 2^-24, range -14.872..14.872 rad, error <= 4.43597e-06 rad
+  int32_t tilt;                 // rad x 2^-24, range -14.872..14.872 rad, error <= 3.42429e-06 rad
   uint8_t tilt_low;             // the tilt's next 8 bits (the filter accumulates 40 bits)
-  int32_t tilt_rate;            // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 5.13356e-07 rad/s
-  int32_t speed_integral;       // rad x 2^-24, range -0.226893..0.226893 rad, error <= 8.62037e-08 rad
-  int32_t angle_integral;       // count/step x 2^-24, range -39.2699..39.2699 rad/s, error <= 5.59205e-06 rad/s
-  int32_t wheel_speed;          // count/step x 2^-24, range -39.2699..39.2699 rad/s, error <= 0.000403021 rad/s
+  int32_t tilt_rate;            // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 8.69665e-07 rad/s
+  int32_t speed_integral;       // rad x 2^-24, range -0.226893..0.226893 rad, error <= 8.68227e-08 rad
+  int32_t angle_integral;       // count/step x 2^-24, range -39.2699..39.2699 rad/s, error <= 4.67589e-06 rad/s
+  int32_t wheel_speed;          // count/step x 2^-24, range -39.2699..39.2699 rad/s, error <= 0.00033648 rad/s
 
   int32_t speed_command;        // count/step of wheel x 2^-24, range -0.5..0.5 m/s, error <= 4.50442e-07 m/s
   int32_t turn_command;         // count/step of wheel difference x 2^-24, range -3.14159..3.14159 rad/s, error <= 7.09505e-06 rad/s
+  int32_t turn_step_rate;       // the turn command's share of each step rate, Hz x 2^-16
   uint16_t command_age_steps;
   bool armed;
   bool started;                 // the first step seeds the filter from the accelerometer

@@ -11,62 +11,69 @@ namespace upright::fixedpoint::atan_impl {
 namespace {
 
 constexpr uint32_t two31 = 2147483648u;
-// v = 2t in Q16 covers t in [0, 5/11]; v^2 in [0, (10/11)^2].
+// After the reflection above 3/8 the ratio is below 5/11.
 constexpr double t_max = 5.0 / 11.0;
+
+double excess(double t) { return t - std::atan(t); }
+// g'' = 2t / (1 + t^2)^2, increasing on [0, 1/sqrt(3)] (which holds [0, 5/11]).
+double excess_curvature(double t) { return 2 * t / ((1 + t * t) * (1 + t * t)); }
 
 }  // namespace
 
-AtanConstants make_constants(int tilt_frac, const std::vector<int16_t>& coefficients) {
+AtanConstants make_constants(int tilt_frac) {
   AtanConstants k;
-  k.seed_a = static_cast<int32_t>(std::lround(32768.0 * 48 / 17));
-  k.seed_b = static_cast<uint16_t>(std::lround(32768.0 * 32 / 17));
+  const int segments = 1 << kReciprocalSegmentBits;
+  for (int i = 0; i <= segments; ++i) {
+    const double r = std::ldexp(1.0, 31) / (32768.0 + i * (32768.0 / segments));
+    k.reciprocal.push_back(static_cast<uint16_t>(std::min(65535L, std::lround(r))));
+  }
+  // Entries up to the segment that holds t_max (with room for the ratio's error) and its end.
+  const int last = static_cast<int>(std::floor(std::ldexp(t_max + 1e-6, kExcessSegmentBits))) + 1;
+  for (int i = 0; i <= last; ++i)
+    k.excess.push_back(static_cast<uint16_t>(
+        std::lround(std::ldexp(excess(std::ldexp(static_cast<double>(i), -kExcessSegmentBits)), kExcessFracBits))));
   k.quarter_pi_q32 = static_cast<uint32_t>(std::llround(std::ldexp(pi / 4, 32)));
   k.half_pi = static_cast<int32_t>(std::llround(std::ldexp(pi / 2, tilt_frac)));
   k.pi = static_cast<int32_t>(std::llround(std::ldexp(pi, tilt_frac)));
   k.octant_shift = 32 - tilt_frac;
-  k.c = coefficients;
   return k;
 }
 
 uint16_t reciprocal(const AtanConstants& k, uint16_t d) {
-  const uint16_t r0 = static_cast<uint16_t>(k.seed_a - static_cast<uint16_t>((uint32_t{d} * k.seed_b) >> 16));
-  const int32_t e = static_cast<int32_t>(two31 - uint32_t{d} * r0);
-  const int32_t r1 = r0 + ((int32_t{r0} * static_cast<int16_t>(e >> 16)) >> 16) * 2;
-  return r1 > 65535 ? uint16_t{65535} : static_cast<uint16_t>(r1);
+  const unsigned i = (d >> 10) & 31;
+  const uint16_t r_lo = k.reciprocal[i];
+  const uint16_t drop = static_cast<uint16_t>(r_lo - k.reciprocal[i + 1]);
+  const uint8_t f = static_cast<uint8_t>(d >> 2);  // d's place in the segment, Q8
+  return static_cast<uint16_t>(r_lo - static_cast<uint16_t>((uint32_t{drop} * f) >> 8));
 }
 
-uint32_t ratio_q33(const AtanConstants& k, uint16_t n, uint16_t d) {
+uint32_t ratio_q31(const AtanConstants& k, uint16_t n, uint16_t d) {
   const uint16_t r = reciprocal(k, d);
-  const int16_t eps = static_cast<int16_t>(static_cast<int32_t>(two31 - uint32_t{d} * r) >> 8);
-  const int16_t series = static_cast<int16_t>(eps + ((int32_t{eps} * eps) >> 24) * 2);
+  const int16_t eps = static_cast<int16_t>(static_cast<int32_t>(two31 - uint32_t{d} * r) >> 8);  // Q23
   const uint32_t t0 = uint32_t{n} * r;
-  const int32_t correction = (int32_t{static_cast<uint16_t>(t0 >> 16)} * series) >> 8;
-  return static_cast<uint32_t>(static_cast<int32_t>(t0) + correction * 2) << 2;
+  const int32_t correction = (int32_t{eps} * static_cast<uint16_t>(t0 >> 16)) >> 8;
+  return t0 + static_cast<uint32_t>(correction * 2);
 }
 
-uint32_t atan_small(const AtanConstants& k, uint32_t t_q33) {
-  const uint16_t v = static_cast<uint16_t>(t_q33 >> 16);
-  const uint16_t v2 = static_cast<uint16_t>((uint32_t{v} * v + 0x8000u) >> 16);
-  int16_t q = k.c.back();
-  for (size_t i = k.c.size() - 1; i-- > 0;)
-    q = static_cast<int16_t>(k.c[i] + static_cast<int16_t>((int32_t{q} * v2 + 0x8000) >> 16));
-  return (t_q33 >> 1) + static_cast<uint32_t>((int32_t{v} * q) >> 3);
+uint32_t atan_small(const AtanConstants& k, uint32_t t_q31) {
+  const unsigned i = t_q31 >> 23;
+  const uint16_t f = static_cast<uint16_t>(static_cast<uint16_t>(t_q31 >> 8) << 1);
+  const uint16_t g_lo = k.excess[i];
+  const uint16_t g =
+      static_cast<uint16_t>(g_lo + ((uint32_t{static_cast<uint16_t>(k.excess[i + 1] - g_lo)} * f) >> 16));
+  return (t_q31 << 1) - (uint32_t{g} << 11);
 }
 
 int32_t accel_tilt(const AtanConstants& k, int16_t accel_x, int16_t accel_z) {
-  const int32_t y = -int32_t{accel_x};
-  const int32_t x = accel_z;
-  const uint16_t ay = static_cast<uint16_t>(y < 0 ? -y : y);
-  const uint16_t ax = static_cast<uint16_t>(x < 0 ? -x : x);
-  if (ay == 0 && ax == 0) return 0;
+  const uint16_t ay = static_cast<uint16_t>(accel_x < 0 ? -int32_t{accel_x} : int32_t{accel_x});
+  const uint16_t ax = static_cast<uint16_t>(accel_z < 0 ? -int32_t{accel_z} : int32_t{accel_z});
   const bool swap = ay > ax;
   uint16_t n = swap ? ax : ay;
   uint16_t d = swap ? ay : ax;
-  uint32_t octant;
-  if (n == d) {
-    octant = k.quarter_pi_q32;
-  } else {
-    const bool reflect = (uint32_t{n} << 3) > uint32_t{d} * 3;
+  // 8 n > 3 d exactly (d <= 2^15).
+  const bool reflect = n > static_cast<uint16_t>(static_cast<uint16_t>(d + (d >> 1)) >> 2);
+  uint32_t a = 0;
+  if (n != d) {
     if (reflect) {
       const uint16_t sum = static_cast<uint16_t>(d + n);
       n = static_cast<uint16_t>(d - n);
@@ -80,109 +87,52 @@ int32_t accel_tilt(const AtanConstants& k, int16_t accel_x, int16_t accel_z) {
       d = static_cast<uint16_t>(d << 1);
       n = static_cast<uint16_t>(n << 1);
     }
-    const uint32_t a = atan_small(k, ratio_q33(k, n, d));
-    octant = reflect ? k.quarter_pi_q32 - a : a;
+    a = atan_small(k, ratio_q31(k, n, d));
   }
+  const uint32_t octant = reflect ? k.quarter_pi_q32 - a : a;
   int32_t angle = static_cast<int32_t>(octant >> k.octant_shift);
   if (swap) angle = k.half_pi - angle;
-  if (x < 0) angle = k.pi - angle;
+  if (accel_z < 0) angle = k.pi - angle;
   if (accel_x >= 0) angle = -angle;
   return angle;
 }
 
-namespace {
-
-// Weighted least squares of Q(w) = sum_j a_j w^j (j = 1..n, w = v^2 = 4 t^2)
-// against (atan(t) - t) / t, weight t (the error that matters is t dQ).
-std::vector<double> fit(int n) {
-  const int nodes = 600;
-  std::vector<long double> ata(n * n, 0), atb(n, 0);
-  const double w_max = 4 * t_max * t_max;
-  for (int i = 0; i < nodes; ++i) {
-    const long double w = 0.5L * w_max * (1 + std::cos(static_cast<long double>(pi) * (i + 0.5L) / nodes));
-    const long double t = std::sqrt(w) / 2;
-    if (t == 0) continue;
-    const long double g = (std::atan(t) - t) / t;
-    std::vector<long double> row(n);
-    long double p = w;
-    for (int j = 0; j < n; ++j, p *= w) row[j] = t * p;
-    for (int a = 0; a < n; ++a) {
-      atb[a] += row[a] * t * g;
-      for (int b = 0; b < n; ++b) ata[a * n + b] += row[a] * row[b];
-    }
-  }
-  for (int col = 0; col < n; ++col) {
-    int piv = col;
-    for (int r = col + 1; r < n; ++r)
-      if (std::fabs(ata[r * n + col]) > std::fabs(ata[piv * n + col])) piv = r;
-    for (int k = 0; k < n; ++k) std::swap(ata[col * n + k], ata[piv * n + k]);
-    std::swap(atb[col], atb[piv]);
-    for (int r = col + 1; r < n; ++r) {
-      const long double f = ata[r * n + col] / ata[col * n + col];
-      for (int k = col; k < n; ++k) ata[r * n + k] -= f * ata[col * n + k];
-      atb[r] -= f * atb[col];
-    }
-  }
-  std::vector<double> c(n);
-  for (int r = n - 1; r >= 0; --r) {
-    long double s = atb[r];
-    for (int k = r + 1; k < n; ++k) s -= ata[r * n + k] * c[k];
-    c[r] = static_cast<double>(s / ata[r * n + r]);
-  }
-  return c;
-}
-
-// atan_small for every v: the fixed value against atan - t over the whole
-// interval of t that truncates to v (g = atan(t) - t is monotone there).
-// Throws when a Horner partial sum would leave int16.
-double poly_error(const AtanConstants& k) {
-  double worst = 0;
-  const uint32_t v_max = static_cast<uint32_t>(std::ceil(std::ldexp(2 * t_max, 16)));
-  for (uint32_t v = 0; v <= v_max; ++v) {
-    const uint16_t v2 = static_cast<uint16_t>((v * v + 0x8000u) >> 16);
-    int32_t q = k.c.back();
-    for (size_t i = k.c.size() - 1; i-- > 0;) {
-      q = k.c[i] + static_cast<int16_t>((q * int32_t{v2} + 0x8000) >> 16);
-      if (q < -32768 || q > 32767) throw std::runtime_error("atan Horner sum leaves int16");
-    }
-    const double tq = std::ldexp(static_cast<double>((static_cast<int32_t>(v) * q) >> 3), -32);
-    for (double t : {std::ldexp(static_cast<double>(v), -17), std::ldexp(v + 1.0, -17)}) {
-      worst = std::max(worst, std::fabs(tq - (std::atan(t) - t)));
-    }
-  }
-  return worst + std::ldexp(1.0, -33);  // the t_q33 >> 1 floor
-}
-
-}  // namespace
-
-AtanDesign design_atan(double target_rad) {
-  AtanDesign best;
-  // The reciprocal: exact over every normalised divisor.
-  const AtanConstants k0 = make_constants(24, {0, 0});
+AtanBound prove_atan(const AtanConstants& k) {
+  AtanBound b;
+  // The reciprocal: its residual eps over every normalised divisor, and
+  // the Q23 residual must fit int16.
+  int64_t max_eps_raw = 0;
   for (uint32_t d = 0x8000; d <= 0xFFFF; ++d) {
-    const uint16_t r = reciprocal(k0, static_cast<uint16_t>(d));
-    const double eps = (static_cast<double>(two31) - static_cast<double>(d) * r) / two31;
-    best.max_eps = std::max(best.max_eps, std::fabs(eps));
+    const uint16_t r = reciprocal(k, static_cast<uint16_t>(d));
+    const int64_t eps = int64_t{two31} - int64_t{d} * r;
+    max_eps_raw = std::max(max_eps_raw, eps < 0 ? -eps : eps);
   }
-  if (best.max_eps * 8388608.0 > 32000) throw std::runtime_error("reciprocal residual does not fit Q23 in 16 bits");
-  // ratio_q33 against n / d: t0 = n r = 2^31 (n/d)(1 - eps); the series
-  // leaves eps^3 / (1 - eps); the Q23 floor of eps, the doubled floor of
-  // eps^2, the 16-bit t0 and the >> 8 floor add the rest (units of t).
-  const double e = best.max_eps;
-  best.ratio_error = t_max * (1 + e) * (e * e * e / (1 - e) + 3 * std::ldexp(1.0, -23)) +
-                     std::ldexp(1.0, -15) * (e + 1e-4) + std::ldexp(3.0, -31) + std::ldexp(1.0, -33);
-  for (int n = 2; n <= 7; ++n) {
-    const std::vector<double> a = fit(n);
-    std::vector<int16_t> c{0};
-    for (double aj : a) c.push_back(static_cast<int16_t>(std::lround(std::ldexp(aj, 18))));
-    const double err = poly_error(make_constants(24, c));
-    if (best.coefficients.empty() || err < best.poly_error) {
-      best.coefficients = c;
-      best.poly_error = err;
-    }
-    if (err + best.ratio_error <= target_rad) break;
+  if (max_eps_raw >= (int64_t{1} << 23)) throw std::runtime_error("reciprocal residual does not fit Q23 in 16 bits");
+  const double e = std::ldexp(static_cast<double>(max_eps_raw), -31);
+  b.max_eps = e;
+  // t0 = n r = 2^31 t (1 - eps), so 2^31 t = t0 (1 + eps + eps^2 / (1 - eps)):
+  // the first-order correction leaves the last term; the Q23 floor of eps
+  // (2^-23 of t0), the 16-bit t0 (2^16 of eps) and the doubled floor (2 LSB)
+  // add the rest. Units of t.
+  const double t0_max = t_max * (1 + e);
+  b.ratio_error = t_max * e * e / (1 - e) + t0_max * std::ldexp(1.0, -23) + std::ldexp(e, -15) + std::ldexp(2.0, -31);
+  if (std::ldexp(t_max + b.ratio_error, kExcessSegmentBits) >= static_cast<double>(k.excess.size() - 1))
+    throw std::runtime_error("atan excess table ends before 5/11");
+  // The excess table: on each segment the exact chord of g is within
+  // h^2/8 max g'' of g; the rounded entries move it by at most their own
+  // rounding; the product's floor is one LSB; the fraction keeps 23 bits
+  // of t (g' <= t^2 below 2^-23 dropped).
+  const double h = std::ldexp(1.0, -kExcessSegmentBits);
+  const double lsb = std::ldexp(1.0, -kExcessFracBits);
+  double entry_error = 0, chord_error = 0;
+  for (size_t i = 0; i < k.excess.size(); ++i) {
+    const double t = i * h;
+    entry_error = std::max(entry_error, std::fabs(k.excess[i] * lsb - excess(t)));
+    if (i + 1 < k.excess.size()) chord_error = std::max(chord_error, h * h / 8 * excess_curvature(std::min(t + h, 0.577)));
+    if (i > 0 && k.excess[i] < k.excess[i - 1]) throw std::runtime_error("atan excess table not monotone");
   }
-  return best;
+  b.table_error = chord_error + entry_error + lsb + t_max * t_max * std::ldexp(1.0, -23) + std::ldexp(1.0, -32);
+  return b;
 }
 
 }  // namespace upright::fixedpoint::atan_impl

@@ -68,9 +68,13 @@ double amax(double lo, double hi) { return std::max(std::fabs(lo), std::fabs(hi)
 int floor_div8(int f) { return f >= 0 ? f / 8 * 8 : -((-f + 7) / 8 * 8); }
 
 // The largest shift <= s that the AVR does cheaply: a whole number of bytes
-// and at most two more bits, either way (avr-gcc -Os loops on other counts).
+// (register moves; avr-gcc -Os loops once per bit on other counts), and for
+// a left shift at most two more bits (doublings: a coarser step would
+// multiply the product's floor). A right shift is rounded down to bytes: the
+// gain keeps at least 24 significant bits.
 int cheap_shift(int s) {
-  while (std::abs(s) % 8 > 2) --s;
+  if (s >= 0) return s / 8 * 8;
+  while (-s % 8 > 2) --s;
   return s;
 }
 
@@ -272,25 +276,19 @@ void Analyser::atan_block() {
   const double tau = d_.gains.filter_time_constant_s;
   angle_ = format("rad", 1.0, (pi + tau * rate_max + 0.01) * 1.01, "tilt");
   if (angle_.frac > 32 || angle_.frac < 8) throw FixedPointError(fmt::format("tilt: format 2^-{} out of reach", angle_.frac));
-  // Most of the tilt budget goes to the filter and the controller; the
-  // polynomial gets a small share.
-  const atan_impl::AtanDesign a = atan_impl::design_atan(3e-6);
-  plan_.atan_coefficients_q18 = a.coefficients;
-  const atan_impl::AtanConstants k = atan_impl::make_constants(angle_.frac, a.coefficients);
+  // Two flash tables (reciprocal, t - atan(t)) with linear interpolation;
+  // their bound is proved over every divisor and every segment.
+  const atan_impl::AtanConstants k = atan_impl::make_constants(angle_.frac);
+  const atan_impl::AtanBound a = atan_impl::prove_atan(k);
+  plan_.atan_reciprocal_table = k.reciprocal;
+  plan_.atan_excess_table = k.excess;
   // Octant reconstruction: the floor to the tilt format and the rounded pi/2, pi.
   const double recon = angle_.lsb() + std::fabs(k.half_pi * angle_.lsb() - pi / 2) + std::fabs(k.pi * angle_.lsb() - pi) +
                        std::fabs(std::ldexp(static_cast<double>(k.quarter_pi_q32), -32) - pi / 4);
-  plan_.atan_error_rad = a.poly_error + a.ratio_error + recon;
-  add_constant("kRecipSeedA", "int32_t", k.seed_a, "2^15 x 48/17: 1/x ~ 48/17 - 32/17 x on [1/2, 1), within 1/17");
-  add_constant("kRecipSeedB", "uint16_t", k.seed_b, "2^15 x 32/17");
+  plan_.atan_error_rad = a.table_error + a.ratio_error + recon;
   add_constant("kTwoPow31", "uint32_t", 2147483648LL, "2^31");
   add_constant("kQuarterPiQ32", "uint32_t", k.quarter_pi_q32, "0.785398163 rad, Q32");
   add_constant("kOctantToTiltShift", "uint8_t", k.octant_shift, "Q32 -> tilt format");
-  for (size_t j = 0; j < a.coefficients.size(); ++j)
-    add_constant(fmt::format("kAtanC{}", j), "int16_t", a.coefficients[j],
-                 j == 0 ? std::string("Q has no constant term")
-                        : fmt::format("{:.9g}: coefficient of (2t)^{} in (atan(t) - t) / t, Q18",
-                                      std::ldexp(a.coefficients[j], -18), 2 * j));
   add_constant("kHalfPi", "int32_t", k.half_pi, fmt::format("1.57079633 rad, Q{}", angle_.frac));
   add_constant("kPi", "int32_t", k.pi, fmt::format("3.14159265 rad, Q{}", angle_.frac));
   measured_ = symmetric(angle_, pi + angle_.lsb());
@@ -532,15 +530,22 @@ void Analyser::control_blocks() {
     Val rate_l = left;
     rate_l.f = step_rate_;
     for (double* v : {&rate_l.lo, &rate_l.hi, &rate_l.err}) *v *= d_.counts_per_rad;
+    Val rate_r = rate_l;
     if (wheel_.frac > step_rate_.frac) {
-      const double floor_hz = rate_hz * step_rate_.lsb();  // the shift's floor, times the rate
+      // forward and turn are shifted apart, each floor lowering its term by
+      // less than floor_hz: their difference moves either way by less than
+      // one floor, their sum down by less than two.
+      const double floor_hz = rate_hz * step_rate_.lsb();
       rate_l.err += floor_hz;
       rate_l.lo -= floor_hz;
+      rate_l.hi += floor_hz;
+      rate_r.err += 2 * floor_hz;
+      rate_r.lo -= 2 * floor_hz;
     }
     record("step_rate_left", "outputs", "Hz", rate_l, ErrorKind::one_step).is_output = true;
-    record("step_rate_right", "outputs", "Hz", rate_l, ErrorKind::one_step).is_output = true;
+    record("step_rate_right", "outputs", "Hz", rate_r, ErrorKind::one_step).is_output = true;
     plan_.budgets.push_back({"step_rate_left", rate_l.err, spec_.fixed_point.step_rate_error_budget_hz, "Hz"});
-    plan_.budgets.push_back({"step_rate_right", rate_l.err, spec_.fixed_point.step_rate_error_budget_hz, "Hz"});
+    plan_.budgets.push_back({"step_rate_right", rate_r.err, spec_.fixed_point.step_rate_error_budget_hz, "Hz"});
     return;
   }
   // Motor-speed PID per wheel; the error and last error in the wheel format.
@@ -638,8 +643,10 @@ FixedPointPlan analyse(const RobotSpec& spec, const ControllerDesign& design) {
 }
 
 int32_t fixed_accel_tilt(const FixedPointPlan& plan, int16_t accel_x, int16_t accel_z) {
-  return atan_impl::accel_tilt(atan_impl::make_constants(plan.signal("tilt").format.frac, plan.atan_coefficients_q18),
-                               accel_x, accel_z);
+  atan_impl::AtanConstants k = atan_impl::make_constants(plan.signal("tilt").format.frac);
+  k.reciprocal = plan.atan_reciprocal_table;
+  k.excess = plan.atan_excess_table;
+  return atan_impl::accel_tilt(k, accel_x, accel_z);
 }
 
 }  // namespace upright::fixedpoint

@@ -69,6 +69,15 @@ data list_of(const std::vector<T>& items, F fill) {
   return list;
 }
 
+// A flash table's entries, twelve to a line, for an array initialiser.
+std::string table_rows(const std::vector<uint16_t>& entries) {
+  std::string out;
+  for (size_t i = 0; i < entries.size(); ++i) {
+    out += (i == 0 ? "    " : i % 12 == 0 ? "\n    " : " ") + std::to_string(entries[i]) + (i + 1 < entries.size() ? "," : "");
+  }
+  return out;
+}
+
 data template_data(const RobotSpec& spec, const Generation& g, const GenerationInfo& info) {
   const FixedPointPlan& plan = g.plan;
   auto plan_max = [&plan](const RuntimeGain&) { return plan.max_gain_percent / 100.0; };
@@ -97,12 +106,10 @@ data template_data(const RobotSpec& spec, const Generation& g, const GenerationI
           item.set("comment", c.comment);
           return item;
         }));
-  const size_t n = plan.atan_coefficients_q18.size();
-  d.set("atan_last", fmt::format("kAtanC{}", n - 1));
-  data horner{data::type::list};
-  for (size_t k = n - 1; k-- > 0;) horner.push_back(data("name", fmt::format("kAtanC{}", k)));
-  d.set("atan_horner", horner);
-  d.set("atan_terms", std::to_string(n - 1));
+  d.set("atan_reciprocal_table", table_rows(plan.atan_reciprocal_table));
+  d.set("atan_reciprocal_entries", std::to_string(plan.atan_reciprocal_table.size()));
+  d.set("atan_excess_table", table_rows(plan.atan_excess_table));
+  d.set("atan_excess_entries", std::to_string(plan.atan_excess_table.size()));
   d.set("max_gain_percent", std::to_string(plan.max_gain_percent));
   d.set("runtime_gains", list_of(plan.runtime_gains, [&](const RuntimeGain& g) {
           data item;

@@ -93,7 +93,8 @@ struct FixedPointPlan {
   bool byte_aligned = true;        // every shift a whole number of bytes (or one or two bits)
   std::vector<Signal> signals;
   std::vector<Constant> constants;
-  std::vector<int16_t> atan_coefficients_q18;  // atan(t) = t + t Q(v^2), v = 2t; Q's coefficients, Q18
+  std::vector<uint16_t> atan_reciprocal_table;  // 2^31 / d at d = 2^15 + 2^10 i (flash table of the atan2)
+  std::vector<uint16_t> atan_excess_table;      // t - atan(t) at t = i / 256, Q21 (flash table of the atan2)
   double atan_error_rad = 0;                   // bound of the fixed-point atan2
   int max_gain_percent = 200;                  // run-time gains: 0 .. this percent of the default
   std::vector<RuntimeGain> runtime_gains;
