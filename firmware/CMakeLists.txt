@@ -37,6 +37,7 @@ set(app_sources
   app/controller_port.cpp
   app/actuators.cpp
   drivers/twi.cpp
+  drivers/twi_burst.S
   drivers/mpu6050.cpp
   drivers/uart.cpp
   drivers/control_timer.cpp

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
+#include <stdexcept>
 
 #include "upright/pil_board.hpp"
 #include "upright/spec_loader.hpp"
@@ -56,6 +57,8 @@ std::vector<UartBurst> ground_station(double seconds) {
   return script;
 }
 
+const double kPi = 3.14159265358979323846;
+
 // A profile's calls and cycles from one snapshot to a later one.
 struct Window {
   double calls = 0, cycles = 0;
@@ -79,22 +82,13 @@ struct LoopFigures {
   double load_pct() const { return 100 * busy * rate_hz / clock_hz; }
 };
 
-// The loop of one firmware build from 1.5 s (calibrated, armed, wheels at
-// speed) to 3 s; prints its profiles over the whole run.
-LoopFigures measure_loop(const RobotSpec& spec, const std::string& elf, const std::vector<std::string>& extra) {
-  std::string ns = spec.name;
-  for (char& c : ns) c = c == '-' ? '_' : c;
-  PilOptions o;
-  o.seconds = 3.0;
-  o.plant.mount = Mount::stand;
-  o.uart = ground_station(o.seconds);
-  o.profile_functions = {ns + "::step", "upright::fw::robot_step", "__vector_11", "__vector_12", "__vector_24"};
-  o.profile_functions.insert(o.profile_functions.end(), extra.begin(), extra.end());
-  PilBoard board(spec, elf, o);
-  board.run_until(1.5);
+// The loop over [from_s, to_s) of a board already set up; prints its
+// profiles over the whole run (profile_functions: the five below, then extra).
+LoopFigures measure_window(const RobotSpec& spec, PilBoard& board, double from_s, double to_s) {
+  board.run_until(from_s);
   const PilRun a = board.record();
   const std::uint64_t c0 = board.cycle(), s0 = board.sleep_cycles();
-  board.run_until(3.0);
+  board.run_until(to_s);
   const PilRun& b = board.record();
 
   LoopFigures f;
@@ -117,14 +111,53 @@ LoopFigures measure_loop(const RobotSpec& spec, const std::string& elf, const st
   print("right step-pulse interrupt", b.profiles[3]);
   print("TWI interrupt (sensor burst)", b.profiles[4]);
   std::printf("  (robot_step runs from the tick to its end, its sleep while the sensor's burst crosses the bus "
-              "included; MSP replies sent: %zu)\n",
-              b.msp_replies.size());
-  std::printf("  1.5..3 s: %.0f steps, step pulses %.0f + %.0f /s; per control step: CPU busy %.0f cycles "
+              "included; MSP replies sent: %zu; longest start-to-start of two steps since reset: %llu cycles, the "
+              "period %.0f)\n",
+              b.msp_replies.size(), (unsigned long long)b.counters.debug_pin.max_period_cycles,
+              spec.mcu.clock_hz / spec.mcu.control_rate_hz);
+  std::printf("  %.2f..%.2f s: %.0f steps, step pulses %.0f + %.0f /s; per control step: CPU busy %.0f cycles "
               "(everything but sleep), of which step-pulse interrupts %.0f, TWI interrupts %.0f, generated "
               "controller %.0f, the rest %.0f\n",
-              f.steps, f.step_rate_hz[0], f.step_rate_hz[1], f.busy, f.step_isr, f.twi_isr, f.controller,
-              f.busy - f.step_isr - f.twi_isr - f.controller);
+              from_s, to_s, f.steps, f.step_rate_hz[0], f.step_rate_hz[1], f.busy, f.step_isr, f.twi_isr,
+              f.controller, f.busy - f.step_isr - f.twi_isr - f.controller);
   std::printf("  CPU load at %.0f Hz: %.1f %%\n", f.rate_hz, f.load_pct());
+  return f;
+}
+
+PilOptions loop_options(const RobotSpec& spec, double seconds, const std::vector<std::string>& extra) {
+  std::string ns = spec.name;
+  for (char& c : ns) c = c == '-' ? '_' : c;
+  PilOptions o;
+  o.seconds = seconds;
+  o.uart = ground_station(o.seconds);
+  o.profile_functions = {ns + "::step", "upright::fw::robot_step", "__vector_11", "__vector_12", "__vector_24"};
+  o.profile_functions.insert(o.profile_functions.end(), extra.begin(), extra.end());
+  return o;
+}
+
+// On the stand from 1.5 s (calibrated, armed, wheels at the step-rate limit) to 3 s.
+LoopFigures measure_stand(const RobotSpec& spec, const std::string& elf, const std::vector<std::string>& extra) {
+  PilOptions o = loop_options(spec, 3.0, extra);
+  o.plant.mount = Mount::stand;
+  PilBoard board(spec, elf, o);
+  return measure_window(spec, board, 1.5, 3.0);
+}
+
+// Balancing on the floor: held at 10 degrees until the firmware arms, then
+// released; measured from 1 s after the release (recovered, balancing with
+// the rates changing every step) for 2 s.
+LoopFigures measure_balancing(const RobotSpec& spec, const std::string& elf, const std::vector<std::string>& extra) {
+  PilOptions o = loop_options(spec, 8.0, extra);
+  o.initial_tilt_rad = 10 * kPi / 180;
+  o.hand.hold = true;
+  PilBoard board(spec, elf, o);
+  while (board.record().released_at_s <= 0 && board.run_until(board.time_s() + 0.01)) {
+  }
+  const double released = board.record().released_at_s;
+  if (released <= 0) throw std::runtime_error("bench/pil: the robot was never released");
+  std::printf("  released at %.3f s\n", released);
+  const LoopFigures f = measure_window(spec, board, released + 1.0, released + 3.0);
+  if (board.record().fallen) throw std::runtime_error("bench/pil: the robot fell while balancing");
   return f;
 }
 
@@ -152,9 +185,9 @@ int main(int argc, char** argv) {
 
   std::printf("the firmware on the PIL board (stand, 3 s, ground-station traffic), as specified (%.0f Hz):\n",
               spec.mcu.control_rate_hz);
-  const LoopFigures spec_rate = measure_loop(spec, UPRIGHT_SEED_FIRMWARE, extra);
+  const LoopFigures spec_rate = measure_stand(spec, UPRIGHT_SEED_FIRMWARE, extra);
   std::printf("the same firmware and design built at 1 kHz (spec copy with control_rate_hz 1000):\n");
-  const LoopFigures khz = measure_loop(spec_1khz, UPRIGHT_SEED_1KHZ_FIRMWARE, extra);
+  const LoopFigures khz = measure_stand(spec_1khz, UPRIGHT_SEED_1KHZ_FIRMWARE, extra);
   const double budget = spec.mcu.clock_hz / 1000 / 2;
   std::printf("  whole loop at 1 kHz: %.0f cycles per 1 ms step, %.1f %% CPU (goal < 50 %%, i.e. < %.0f cycles: %s); "
               "at %.0f Hz: %.1f %%\n",
@@ -170,6 +203,15 @@ int main(int argc, char** argv) {
               spec.actuator.stepper_driver.max_step_rate_hz,
               100 * 2 * spec.actuator.stepper_driver.max_step_rate_hz * khz.step_isr_each / spec.mcu.clock_hz,
               khz.step_isr_each);
+  // The stand is the step interrupts' worst case, but its rates hardly
+  // change; balancing changes them every step (the step-rate conversions).
+  std::printf("the 1 kHz firmware balancing on the floor (held at 10 deg until it arms, released; ground-station "
+              "traffic):\n");
+  const LoopFigures balancing = measure_balancing(spec_1khz, UPRIGHT_SEED_1KHZ_FIRMWARE, extra);
+  std::printf("  whole loop at 1 kHz, balancing: %.0f cycles per 1 ms step, %.1f %% CPU (goal < 50 %%: %s); "
+              "without the generated controller: %.0f cycles\n",
+              balancing.busy, balancing.load_pct(), balancing.busy < budget ? "met" : "MISSED",
+              balancing.busy - balancing.controller);
 
   PilOptions plain;  // the PIL speed without the per-instruction profiler
   plain.seconds = 3.0;

@@ -32,15 +32,30 @@ inline int16_t saturate16(int32_t x) {
   return x > 32767 ? int16_t(32767) : x < -32767 ? int16_t(-32767) : static_cast<int16_t>(x);
 }
 
+// saturate16(value - zero) in 16-bit arithmetic: on overflow the exact
+// difference has the sign of value.
 inline int16_t clamp_sub(int16_t value, int16_t zero) {
-  return saturate16(static_cast<int32_t>(value) - zero);
+  int16_t d;
+  if (__builtin_sub_overflow(value, zero, &d)) return value < 0 ? int16_t(-32767) : int16_t(32767);
+  return d == -32768 ? int16_t(-32767) : d;
+}
+
+// x / 2^shift rounded to nearest for a shift known at compile time: the
+// whole bytes first, then the rest. avr-gcc 5.4 turns a 12-bit shift of an
+// int32 into a 12-turn loop (about 70 cycles) and would merge two shifts
+// back into one without the empty asm between them.
+template <uint8_t Shift>
+inline int32_t round_shift_bytes(int32_t x) {
+  int32_t bytes = static_cast<int32_t>(x + (static_cast<int32_t>(1) << (Shift - 1))) >> (Shift / 8 * 8);
+  __asm__("" : "+r"(bytes));
+  return bytes >> (Shift % 8);
 }
 
 // Tilt (rad x 2^-frac) to 0.1 degree: first to Q12 rad (|tilt| <= pi fits
 // 14 bits), then times 1800/pi in Q4 (9167), so the product stays in 32 bits.
-static_assert(gen::kTiltFractionBits >= 12, "tilt format needs at least 12 fraction bits");
+static_assert(gen::kTiltFractionBits > 12, "tilt format needs more than 12 fraction bits");
 int16_t tilt_decideg(int32_t tilt) {
-  const int32_t q12 = round_shift(tilt, static_cast<uint8_t>(gen::kTiltFractionBits - 12));
+  const int32_t q12 = round_shift_bytes<gen::kTiltFractionBits - 12>(tilt);
   return saturate16(round_shift(q12 * 9167, 16));
 }
 
@@ -76,7 +91,7 @@ void controller_set_pid(MspPid& pid) {
 
 ActuatorCommand controller_step(const ImuSample& imu, const int16_t accel_zero[3],
                                 int32_t wheel_left, int32_t wheel_right, const DriveCommand& drive) {
-  gen::Inputs in = gen::Inputs();
+  static gen::Inputs in;  // every field set here, each step (no frame to clear)
   in.accel_x = clamp_sub(imu.accel[0], accel_zero[0]);
   in.accel_z = clamp_sub(imu.accel[2], accel_zero[2]);
   in.gyro_y = imu.gyro[1];

@@ -52,8 +52,18 @@ const DriveMapping kDriveMapping = {kRcPitch, kRcRoll, 10};
 const uint8_t kOverrunFaultSteps = 3;
 // While reads fail, the bus is recovered at most this often (steps).
 const uint8_t kRecoveryIntervalSteps = 25;
-// Received bytes handled per step: two steps' worth at 115200 baud.
-const uint8_t kMaxRxBytesPerStep = 48;
+// Received bytes handled per step: two periods' worth at the link's baud
+// (10 bits a byte; 47 at 500 Hz, 24 at 1 kHz), so the parser keeps up with
+// a stream at full speed and catches up after a backlog.
+const uint32_t kRxBytesPerTwoPeriods = (2 * kBaud + 10ul * kControlRateHz - 1) / (10ul * kControlRateHz);
+static_assert(kRxBytesPerTwoPeriods <= 64, "more than the receive ring per step");
+const uint8_t kMaxRxBytesPerStep = static_cast<uint8_t>(kRxBytesPerTwoPeriods);
+// Frames answered per step: each costs about 2,000 cycles (refresh, reply,
+// queueing). Two a step are more replies than the link can carry; the
+// bytes behind them wait in the ring. Without the bound, the first step
+// answered the requests that came during set-up (the sensor's 100 ms
+// reset): six frames, a 23,000-cycle step, an overrun at 1 kHz.
+const uint8_t kMaxFramesPerStep = 2;
 
 HealthMonitor g_health(kHealth);
 Supervisor g_supervisor(kSupervisor);
@@ -94,9 +104,7 @@ void on_frame(void*, const MspFrame& frame) {
   refresh_telemetry();  // the first frame of a step brings it up to the last step's end
   uint8_t reply[kMspMaxFrame];
   const uint8_t n = msp_respond(frame, g_telemetry, g_requests, reply, sizeof(reply));
-  UartTxRing& tx = uart_tx();
-  if (n == 0 || tx.free_space() < n) return;  // whole frames or nothing
-  for (uint8_t i = 0; i < n; ++i) tx.push(reply[i]);
+  if (n != 0) uart_tx().push_all(reply, n);  // whole frames or nothing
 }
 
 // EEPROM writes take 3.4 ms per changed byte: only while disarmed, with the
@@ -282,7 +290,7 @@ void update_led(bool armed) {
 }
 
 void serve_link() {
-  msp_poll(uart_rx(), g_parser, kMaxRxBytesPerStep, on_frame, 0);
+  msp_poll(uart_rx(), g_parser, kMaxRxBytesPerStep, on_frame, 0, kMaxFramesPerStep);
   uart_kick();
 }
 
@@ -345,9 +353,10 @@ void robot_step(uint8_t missed_ticks) {
   // The controller runs on fresh samples only; a failed read holds the last
   // command until the health monitor trips (within its detection bound).
   static ActuatorCommand command = ActuatorCommand();
+  // Read every step, fresh sample or not: the step counts are 8 bits.
+  int32_t wheel_left, wheel_right;
+  actuators_wheels(wheel_left, wheel_right);
   if (read_ok) {
-    int32_t wheel_left, wheel_right;
-    actuators_wheels(wheel_left, wheel_right);
     command = controller_step(g_sample, g_params.accel_zero, wheel_left, wheel_right, drive_command(received));
   }
   const SupervisorInputs in = {sensor_fault, system_fault(battery_low), g_gyro_calibration.done(),

@@ -8,19 +8,18 @@
 
 namespace upright { namespace fw {
 
-// The compare interrupts (drivers/step_pulse.S) only count pulses, 16 bits:
-// 3 s of steps at 20,000 steps/s, against one control period between folds.
-// The main loop folds the count into the signed position with interrupts
-// off, before every direction change and every read.
+// The compare interrupts (drivers/step_pulse.S) only count pulses, 8 bits
+// in GPIOR1 (left) and GPIOR2 (right): the main loop folds the count into
+// the signed position with interrupts off, before every direction change
+// and every read (stepper_positions, once per control step: at most the
+// spec's 20,000 steps/s over a 1 ms or 2 ms period, far below 256).
 struct StepWheel {
   volatile uint16_t period;  // byte offset 0: read by the interrupt
-  volatile uint16_t pulses;  // byte offset 2: written by the interrupt only
-  uint16_t folded;           // pulses already in position
+  uint8_t folded;            // the pulse count already in position
   int8_t direction;          // +1 or -1: the sign of the pulses since the last fold
   int32_t position;
 };
-static_assert(offsetof(StepWheel, period) == 0 && offsetof(StepWheel, pulses) == 2,
-              "drivers/step_pulse.S addresses period and pulses at these offsets");
+static_assert(offsetof(StepWheel, period) == 0, "drivers/step_pulse.S addresses period at this offset");
 static_assert(pins::kLeftStep == _BV(PORTD2) && pins::kRightStep == _BV(PORTD4),
               "drivers/step_pulse.S drives these STEP pins");
 
@@ -28,8 +27,8 @@ static_assert(pins::kLeftStep == _BV(PORTD2) && pins::kRightStep == _BV(PORTD4),
 
 // The names step_pulse.S uses.
 extern "C" {
-upright::fw::StepWheel upright_step_left = {0, 0, 0, 1, 0};
-upright::fw::StepWheel upright_step_right = {0, 0, 0, 1, 0};
+upright::fw::StepWheel upright_step_left = {0, 0, 1, 0};
+upright::fw::StepWheel upright_step_right = {0, 0, 1, 0};
 }
 
 namespace upright { namespace fw {
@@ -40,10 +39,9 @@ using Wheel = StepWheel;
 Wheel& g_left = upright_step_left;
 Wheel& g_right = upright_step_right;
 
-// Called with interrupts off. Not inlined: four callers, 50 bytes each.
-__attribute__((noinline)) void fold(Wheel& wheel) {
-  const uint16_t pulses = wheel.pulses;
-  const uint16_t fresh = static_cast<uint16_t>(pulses - wheel.folded);
+// Called with interrupts off, with the wheel's pulse register.
+void fold(Wheel& wheel, uint8_t pulses) {
+  const uint8_t fresh = static_cast<uint8_t>(pulses - wheel.folded);
   wheel.folded = pulses;
   if (wheel.direction > 0) {
     wheel.position += fresh;
@@ -62,18 +60,23 @@ void set_direction(uint8_t dir_pin, bool forward) {
   }
 }
 
-// Called with interrupts off.
-void apply(Wheel& wheel, const StepCommand& c, uint8_t dir_pin,
+// Called with interrupts off. A wheel whose command is the one in force
+// is left alone (on the stand or at a steady speed, most steps).
+void apply(Wheel& wheel, const StepCommand& c, uint8_t pulses, uint8_t dir_pin,
            volatile uint16_t& ocr, uint8_t interrupt_bit) {
-  fold(wheel);  // the pulses so far went the old way
+  const bool was_running = (TIMSK1 & interrupt_bit) != 0;
   if (!c.running) {
+    if (!was_running) return;
+    fold(wheel, pulses);
     TIMSK1 &= static_cast<uint8_t>(~interrupt_bit);
     wheel.period = 0;
     return;
   }
+  const int8_t direction = c.forward ? 1 : -1;
+  if (was_running && wheel.period == c.period_ticks && wheel.direction == direction) return;
+  fold(wheel, pulses);  // the pulses so far went the old way
   set_direction(dir_pin, c.forward);
-  wheel.direction = c.forward ? 1 : -1;
-  const bool was_running = (TIMSK1 & interrupt_bit) != 0;
+  wheel.direction = direction;
   wheel.period = c.period_ticks;
   if (!was_running) {
     // First step one period from now; the flag may be stale from long ago.
@@ -95,6 +98,8 @@ void stepper_init(bool ms1, bool ms2, bool ms3) {
   TCCR1A = 0;              // normal mode, compare outputs disconnected
   TCCR1B = _BV(CS11);      // clock / 8: 0.5 us ticks at 16 MHz
   TIMSK1 = 0;
+  GPIOR1 = 0;              // the pulse counts (drivers/step_pulse.S)
+  GPIOR2 = 0;
 }
 
 void stepper_enable(bool on) {
@@ -107,15 +112,15 @@ void stepper_enable(bool on) {
 
 void stepper_command(const StepCommand& left, const StepCommand& right) {
   ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
-    apply(g_left, left, pins::kLeftDir, OCR1A, _BV(OCIE1A));
-    apply(g_right, right, pins::kRightDir, OCR1B, _BV(OCIE1B));
+    apply(g_left, left, GPIOR1, pins::kLeftDir, OCR1A, _BV(OCIE1A));
+    apply(g_right, right, GPIOR2, pins::kRightDir, OCR1B, _BV(OCIE1B));
   }
 }
 
 void stepper_positions(int32_t& left, int32_t& right) {
   ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
-    fold(g_left);
-    fold(g_right);
+    fold(g_left, GPIOR1);
+    fold(g_right, GPIOR2);
   }
   left = g_left.position;  // only the main loop writes them
   right = g_right.position;

@@ -19,10 +19,13 @@ void stepper_init(bool ms1, bool ms2, bool ms3);
 void stepper_enable(bool on);
 
 // New commands for both wheels (one control step's worth). DIR is set
-// before the new period takes effect; a stopped wheel's interrupt is off.
+// before the new period takes effect; a stopped wheel's interrupt is off; a
+// wheel whose command is unchanged is not touched.
 void stepper_command(const StepCommand& left, const StepCommand& right);
 
-// Steps emitted since start, signed by direction (wheel positions).
+// Steps emitted since start, signed by direction (wheel positions). The
+// interrupts count in 8 bits: call this at least every 255 steps of a wheel
+// (the control loop does, every step).
 void stepper_positions(int32_t& left, int32_t& right);
 
 }}  // namespace upright::fw

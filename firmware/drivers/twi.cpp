@@ -2,6 +2,7 @@
 
 #include <avr/interrupt.h>
 #include <avr/io.h>
+#include <stddef.h>
 #include <util/delay.h>
 
 #include "board/pins.hpp"
@@ -45,33 +46,37 @@ TwiResult begin(uint8_t address, uint8_t reg) {
   return r;
 }
 
-// The burst in flight, shared with the TWI interrupt.
-struct Burst {
+const uint8_t kGo = _BV(TWINT) | _BV(TWEN) | _BV(TWIE);
+
+}  // namespace
+
+// The burst in flight, shared with the TWI interrupt (drivers/twi_burst.S,
+// which addresses the fields at these offsets and names the phases' values).
+struct TwiBurstShared {
   uint8_t* out;        // the next byte's place
   uint8_t remaining;   // bytes still to come
   uint8_t address;
   uint8_t reg;
-  uint8_t phase;
+  uint8_t phase;       // TwiPhase
+  volatile uint8_t state;  // TwiBurst
 };
-Burst g_burst;
-volatile uint8_t g_burst_state = kTwiBurstIdle;
+enum TwiPhase : uint8_t { kStart, kAddressWrite, kRegister, kRepeatedStart, kAddressRead, kReceiving };
+static_assert(offsetof(TwiBurstShared, remaining) == 2 && offsetof(TwiBurstShared, phase) == 5 &&
+                  offsetof(TwiBurstShared, state) == 6,
+              "drivers/twi_burst.S addresses the burst at these offsets");
+static_assert(kTwiBurstDone == 2 && kTwiBurstFailed == 3 && kReceiving == 5,
+              "drivers/twi_burst.S uses these values");
 
-enum Phase : uint8_t { kStart, kAddressWrite, kRegister, kRepeatedStart, kAddressRead, kReceiving };
+}}  // namespace upright::fw
 
-const uint8_t kGo = _BV(TWINT) | _BV(TWEN) | _BV(TWIE);
-
-// Inlined into the interrupt: a call from it would make it save every
-// call-clobbered register (about 60 cycles per byte).
-inline __attribute__((always_inline)) void burst_end(uint8_t state) {
-  TWCR = _BV(TWINT) | _BV(TWEN) | _BV(TWSTO);  // STOP, interrupt off
-  g_burst_state = state;
+extern "C" {
+upright::fw::TwiBurstShared upright_twi_burst = {0, 0, 0, 0, 0, upright::fw::kTwiBurstIdle};
 }
 
-// ACK every byte but the last, which the master NACKs to end the read.
-inline __attribute__((always_inline)) void receive_next(uint8_t remaining) {
-  TWCR = remaining == 1 ? kGo : static_cast<uint8_t>(kGo | _BV(TWEA));
-}
+namespace upright { namespace fw {
 
+namespace {
+TwiBurstShared& g_burst = upright_twi_burst;
 }  // namespace
 
 void twi_burst_start(uint8_t address, uint8_t reg, uint8_t* out, uint8_t count) {
@@ -80,67 +85,19 @@ void twi_burst_start(uint8_t address, uint8_t reg, uint8_t* out, uint8_t count) 
   g_burst.address = address;
   g_burst.reg = reg;
   g_burst.phase = kStart;
-  g_burst_state = kTwiBurstBusy;
+  g_burst.state = kTwiBurstBusy;
   TWCR = kGo | _BV(TWSTA);
 }
 
-TwiBurst twi_burst_state() { return static_cast<TwiBurst>(g_burst_state); }
-const volatile uint8_t& twi_burst_state_byte() { return g_burst_state; }
+TwiBurst twi_burst_state() { return static_cast<TwiBurst>(g_burst.state); }
+const volatile uint8_t& twi_burst_state_byte() { return g_burst.state; }
 
 void twi_burst_abort(uint8_t bit_rate) {
   TWCR = _BV(TWINT) | _BV(TWEN) | _BV(TWSTO);
-  g_burst_state = kTwiBurstFailed;
+  g_burst.state = kTwiBurstFailed;
   TWCR = 0;
   twi_init(bit_rate);
 }
-
-// One bus step per interrupt; as the polled driver, it reads only the NACK
-// codes of TWSR, which simavr 1.6 and the chip agree on.
-namespace {
-
-inline __attribute__((always_inline)) void on_twi_interrupt() {
-  Burst& b = g_burst;
-  if (b.phase == kReceiving) {  // 14 of the burst's 19 interrupts: first
-    uint8_t* out = b.out;
-    *out++ = TWDR;
-    b.out = out;
-    const uint8_t remaining = static_cast<uint8_t>(b.remaining - 1);
-    b.remaining = remaining;
-    if (remaining == 0) return burst_end(kTwiBurstDone);
-    return receive_next(remaining);
-  }
-  const bool nack = nacked(TWSR & 0xF8);
-  switch (b.phase) {
-    case kStart:
-      TWDR = static_cast<uint8_t>(b.address << 1);
-      b.phase = kAddressWrite;
-      TWCR = kGo;
-      break;
-    case kAddressWrite:
-      if (nack) return burst_end(kTwiBurstFailed);
-      TWDR = b.reg;
-      b.phase = kRegister;
-      TWCR = kGo;
-      break;
-    case kRegister:
-      if (nack) return burst_end(kTwiBurstFailed);
-      b.phase = kRepeatedStart;
-      TWCR = kGo | _BV(TWSTA);
-      break;
-    case kRepeatedStart:
-      TWDR = static_cast<uint8_t>((b.address << 1) | 1);
-      b.phase = kAddressRead;
-      TWCR = kGo;
-      break;
-    default:  // kAddressRead
-      if (nack) return burst_end(kTwiBurstFailed);
-      b.phase = kReceiving;
-      receive_next(b.remaining);
-      break;
-  }
-}
-
-}  // namespace
 
 void twi_init(uint8_t bit_rate) {
   PORTC |= pins::kSda | pins::kScl;  // internal pull-ups; the GY-521 board adds 4.7 k
@@ -200,4 +157,3 @@ bool twi_recover_bus(uint8_t bit_rate) {
 
 }}  // namespace upright::fw
 
-ISR(TWI_vect) { upright::fw::on_twi_interrupt(); }

@@ -74,15 +74,18 @@ class MspParser {
   MspParserStats stats_;
 };
 
-// Drains at most max_bytes from a receive ring into the parser, so one call
-// costs a bounded time however much arrived; returns the bytes consumed.
+// Drains at most max_bytes from a receive ring into the parser, and stops
+// early once max_frames frames were delivered (the rest waits in the ring),
+// so one call costs a bounded time however much arrived; returns the bytes
+// consumed.
 template <class Ring>
 uint8_t msp_poll(Ring& ring, MspParser& parser, uint8_t max_bytes, MspFrameHandler handler,
-                 void* context) {
+                 void* context, uint8_t max_frames = 0xFF) {
   uint8_t consumed = 0;
+  uint8_t frames = 0;
   uint8_t byte;
-  while (consumed < max_bytes && ring.pop(byte)) {
-    parser.feed(byte, handler, context);
+  while (consumed < max_bytes && frames < max_frames && ring.pop(byte)) {
+    frames = static_cast<uint8_t>(frames + parser.feed(byte, handler, context));
     ++consumed;
   }
   return consumed;

@@ -43,6 +43,20 @@ class ByteRing {
     return true;
   }
 
+  // Producer side, a whole block or nothing: false (nothing queued, nothing
+  // counted as lost) when the n bytes do not fit. The indices are read and
+  // the head published once, not per byte.
+  bool push_all(const uint8_t* bytes, uint8_t n) {
+    uint8_t head = head_;
+    if (static_cast<uint8_t>(Capacity - static_cast<uint8_t>(head - tail_)) < n) return false;
+    for (uint8_t i = 0; i < n; ++i) {
+      data_[head & kMask] = bytes[i];
+      head = static_cast<uint8_t>(head + 1);
+    }
+    head_ = head;
+    return true;
+  }
+
   // Consumer side.
   bool pop(uint8_t& byte) {
     const uint8_t tail = tail_;

@@ -338,5 +338,25 @@ TEST(ByteRing, FifoOrderAcrossIndexWrapAndFullDetection) {
   EXPECT_EQ(next_in, next_out);
 }
 
+TEST(ByteRing, PushAllQueuesWholeBlocksAcrossTheWrapOrNothing) {
+  ByteRing<8> ring;
+  uint8_t b = 0;
+  const uint8_t block[5] = {10, 11, 12, 13, 14};
+  for (int round = 0; round < 120; ++round) {  // 600 bytes: the indices wrap past 255
+    ASSERT_TRUE(ring.push_all(block, 5));
+    EXPECT_FALSE(ring.push_all(block, 4));  // 3 free: refused whole
+    EXPECT_EQ(ring.size(), 5);
+    for (int k = 0; k < 5; ++k) {
+      ASSERT_TRUE(ring.pop(b));
+      EXPECT_EQ(b, block[k]);
+    }
+  }
+  EXPECT_EQ(ring.overflows(), 0);  // a refused block is the caller's choice, not a loss
+  EXPECT_TRUE(ring.push_all(block, 0));
+  ASSERT_TRUE(ring.push_all(block, 5));
+  ASSERT_TRUE(ring.push_all(block, 3));  // exactly full
+  EXPECT_EQ(ring.free_space(), 0);
+}
+
 }  // namespace
 }  // namespace upright::fw
