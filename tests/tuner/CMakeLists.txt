@@ -2,3 +2,10 @@ add_executable(tuner_tests test_loop_model.cpp test_tuner.cpp)
 target_link_libraries(tuner_tests PRIVATE upright_tuner upright_plant GTest::gtest_main)
 target_compile_definitions(tuner_tests PRIVATE UPRIGHT_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 gtest_discover_tests(tuner_tests PROPERTIES LABELS unit)
+
+# The loop model against MIL, and the committed DC design on the nonlinear plant.
+add_executable(tuner_closed_loop_tests test_loop_vs_mil.cpp)
+target_link_libraries(tuner_closed_loop_tests PRIVATE upright_tuner upright_verify upright_spec GTest::gtest_main)
+target_compile_definitions(tuner_closed_loop_tests PRIVATE UPRIGHT_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  UPRIGHT_GENERATED_DIR="${PROJECT_SOURCE_DIR}/generated")
+gtest_discover_tests(tuner_closed_loop_tests PROPERTIES LABELS closed_loop)

@@ -48,7 +48,9 @@ TEST(ClosedLoop, BalancingGainsAreStableAndRecoverFromTenDegrees) {
   tilt.duration_s = 10;
   const Response r = loop.simulate(tilt);
   EXPECT_NEAR(r.tilt_rad.front(), tilt.initial_tilt_rad, 1e-12);
-  EXPECT_LT(std::fabs(r.tilt_rad.back()), 0.1 * pi / 180);
+  // From boot the hand-found gains' slow speed integrator is still working
+  // off the accelerometer bias after 10 s (0.13 deg).
+  EXPECT_LT(std::fabs(r.tilt_rad.back()), 0.2 * pi / 180);
   const ResponseMetrics m = evaluate_response(r, tilt, spec);
   EXPECT_LT(m.settling_time_s, tilt.duration_s);
   EXPECT_GE(m.peak_tilt_rad, tilt.initial_tilt_rad - 1e-9);
@@ -65,7 +67,8 @@ TEST(ClosedLoop, ZeroGainsLeaveTheRobotFalling) {
 
 TEST(ClosedLoop, PushResponseScalesWithTheImpulse) {
   const RobotSpec spec = seed();
-  const LoopPlant p = make_loop_plant(spec);
+  LoopPlant p = make_loop_plant(spec);
+  p.accel_tilt_bias_rad = 0;  // no start-up transient left over from the trim: the loop is linear
   const ClosedLoop loop(p, make_controller_design(spec, balancing_gains()));
   Scenario push;
   push.push_N_s = 0.1;
@@ -85,7 +88,9 @@ namespace {
 
 // From boot the filter reads the accelerometer's zero-g bias as tilt; the
 // speed integrator must work it off. A scenario that starts balanced starts
-// trimmed, so the bias drops out of it.
+// after kTrimDuration_s of balancing, so the bias reaches it only through
+// what is left of that start-up transient: it starts off the trimmed
+// equilibrium and the difference decays.
 TEST(ClosedLoop, AccelerometerBiasActsFromBootOnly) {
   const RobotSpec spec = seed();
   const LoopPlant p = make_loop_plant(spec);
@@ -104,7 +109,10 @@ TEST(ClosedLoop, AccelerometerBiasActsFromBootOnly) {
   push.push_at_s = 0.2;
   push.duration_s = 2;
   const Response pb = biased_loop.simulate(push), pc = clean_loop.simulate(push);
-  for (size_t k = 0; k < pb.tilt_rad.size(); ++k) ASSERT_EQ(pb.tilt_rad[k], pc.tilt_rad[k]) << k;
+  const double start = std::fabs(pb.ground_speed_m_s.front() - pc.ground_speed_m_s.front());
+  const double end = std::fabs(pb.ground_speed_m_s.back() - pc.ground_speed_m_s.back());
+  EXPECT_GT(start, 0.0);
+  EXPECT_LT(end, start);
   // From boot the bias moves the robot: it must tilt against the false reading.
   const Response bb = biased_loop.simulate(boot), bc = clean_loop.simulate(boot);
   double largest = 0;

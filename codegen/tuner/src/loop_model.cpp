@@ -182,7 +182,6 @@ LoopPlant make_loop_plant(const RobotSpec& spec, const std::string& corner_name)
   p.tilt_rate = unit_row(na, rm.tilt_rate);
   p.wheel_travel = unit_row(na, it);
   p.wheel_rate = unit_row(na, rm.wheel_rate);
-  p.accel_tilt = unit_row(na, ia) * (-1.0 / standard_gravity_m_s2);
   p.gyro = unit_row(na, ig);
   p.wheel_radius_m = spec.wheels.radius_m();
   if (stepper) {
@@ -196,9 +195,19 @@ LoopPlant make_loop_plant(const RobotSpec& spec, const std::string& corner_name)
     const double k = m.gear_ratio * m.torque_constant_N_m_per_A;
     p.torque = -(k * k / m.winding_resistance_ohm) * p.wheel_rate;  // plus the duty term, added per step
     p.peak_torque_N_m = k * spec.actuator.dc_driver.supply_V / m.winding_resistance_ohm;
+    p.coulomb_friction_duty = m.friction_torque_N_m / p.peak_torque_N_m;
   }
+  // The controller's accelerometer tilt atan2(-a_x, a_z), linearised at the
+  // rest reading the accelerometer's zero-g bias gives: the bias is a tilt
+  // offset and, through a_z, a gain (the dc robot's +40 mg on z: 4 % less
+  // tilt per m/s^2, which MIL's speed step showed as 6 % more overshoot).
   const auto& bias = spec.imu.accel_bias_m_s2;
-  p.accel_tilt_bias_rad = std::atan2(-bias[0], standard_gravity_m_s2 + bias[2]);
+  const double ax0 = bias[0], az0 = standard_gravity_m_s2 + bias[2];
+  p.accel_tilt = unit_row(na, ia) * (-az0 / (ax0 * ax0 + az0 * az0));
+  p.accel_tilt_bias_rad = std::atan2(-ax0, az0);
+  p.accel_tilt_noise_rad =
+      spec.imu.accel_noise_density_m_s2_per_sqrt_hz *
+      std::sqrt(mpu6050::dlpf_design(mpu6050::Sensor::accel, spec.imu.dlpf_cfg).table_bandwidth_hz) / az0;
   // A push changes only velocities over one period: map the full state to the reduced one.
   const Eigen::VectorXd full = push_response(spec, lm, p.period_s);
   p.push_response = Eigen::VectorXd::Zero(na);
@@ -251,6 +260,7 @@ ClosedLoop::ClosedLoop(const LoopPlant& plant, const ControllerDesign& design) :
     setpoint_[nz_ + j] = o.setpoint;
   }
   applied_ = unit_row(nz_, dc ? z_duty : z_wheel);
+  friction_per_duty_ = plant.wheel_rate.dot(plant.Bd);  // wheel speed gained per unit duty held a period
   Eigen::MatrixXd Cm(3, nx_);
   Cm << plant.accel_tilt, plant.gyro, plant.wheel_travel;
   // State [x_k; z_(k-1)]: the plant runs on the output computed a period ago.
@@ -276,6 +286,16 @@ ClosedLoop::ClosedLoop(const LoopPlant& plant, const ControllerDesign& design) :
   outputs_.block(3, nx_, 1, nz_) = setpoint_.head(nz_);
   outputs_.block(4, 0, 1, nx_) = plant.torque;
   if (dc) outputs_.block(4, nx_, 1, nz_) = plant.peak_torque_N_m * applied_;
+  if (n <= kPadded) {
+    padded_A_.setZero();
+    padded_A_.topLeftCorner(n, n) = A_;
+  }
+  output_start_.assign(1, 0);
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < n; ++j)
+      if (outputs_(i, j) != 0) output_column_.push_back(j), output_.push_back(outputs_(i, j));
+    output_start_.push_back(static_cast<int>(output_.size()));
+  }
   // Broken at the actuator input v: plant x+ = Ad x + Bd v; controller
   // z = Fz z_prev + Gz Cm x; the computed output Su z reaches v a period later.
   open_A_ = Eigen::MatrixXd::Zero(n, n);
@@ -304,71 +324,227 @@ int push_intervals(double duration_s, double period_s) {
   return std::max(1, static_cast<int>(std::lround(duration_s / period_s)));
 }
 
-Response ClosedLoop::simulate(const Scenario& sc) const {
+Response ClosedLoop::simulate(const Scenario& scenario, double estimate_error_rad) const {
+  return simulate(std::vector<SimulationCase>{{&scenario, estimate_error_rad}}).front();
+}
+
+std::vector<Response> ClosedLoop::simulate(const std::vector<SimulationCase>& cases) const {
+  std::vector<Response> out(cases.size());
   const double T = plant_.period_s;
-  const int steps = static_cast<int>(std::lround(sc.duration_s / T));
-  const int push_step = sc.push_N_s != 0 ? static_cast<int>(std::lround(sc.push_at_s / T)) : -1;
-  const int push_steps = push_intervals(kPushDuration_s, T);
-  const int n = nx_ + nz_;
-  // Released at rest at the initial tilt, the DLPF settled on it, the filter seeded from it.
-  Eigen::VectorXd X = Eigen::VectorXd::Zero(n), next(n);
-  X.head(nx_) += plant_.tilt.transpose() * sc.initial_tilt_rad;
-  X[nx_ - 3] = -standard_gravity_m_s2 * sc.initial_tilt_rad;  // accel_x after its DLPF
-  // From boot the filter reads the accelerometer's bias as tilt; a scenario
-  // that starts balanced starts trimmed, and by superposition (the loop is
-  // linear) the trim drops out.
-  const double bias = sc.starts_balanced() ? 0.0 : plant_.accel_tilt_bias_rad;
-  X[nx_ + z_tilt] = sc.initial_tilt_rad + bias;
-  const double r = sc.speed_step_m_s;
-  const Eigen::VectorXd drive = B_ref_ * r + B_noise_.col(0) * bias;  // constant inputs
-  Eigen::VectorXd push = Eigen::VectorXd::Zero(n);
-  push.head(nx_) = plant_.push_response * (sc.push_N_s / push_steps);
-  // The state history first, the signals from it in one product after.
-  Eigen::MatrixXd history(n, steps);
-  for (int k = 0; k < steps; ++k) {
-    if (push_step >= 0 && k >= push_step && k < push_step + push_steps) X += push;
-    history.col(k) = X;
-    next.noalias() = A_ * X;
-    next += drive;
-    apply_limits(X, next);
-    X.swap(next);
+  for (size_t c = 0; c < cases.size(); ++c) {
+    const int steps = static_cast<int>(std::lround(cases[c].scenario->duration_s / T));
+    Response& r = out[c];
+    for (auto* v : {&r.time_s, &r.tilt_rad, &r.ground_speed_m_s, &r.wheel_command_rad_s, &r.tilt_setpoint_rad,
+                    &r.torque_N_m})
+      v->reserve(steps);
   }
-  const Eigen::MatrixXd y = outputs_ * history;
-  const double setpoint_offset = setpoint_[nz_ + 3] * r + setpoint_[nz_] * bias;
-  Response out;
-  out.time_s.resize(steps);
-  for (int k = 0; k < steps; ++k) out.time_s[k] = k * T;
-  auto row = [&y, steps](int i, double offset) {
-    std::vector<double> v(steps);
-    for (int k = 0; k < steps; ++k) v[k] = y(i, k) + offset;
-    return v;
-  };
-  out.tilt_rad = row(0, 0);
-  out.ground_speed_m_s = row(1, 0);
-  out.wheel_command_rad_s = row(2, 0);
-  out.tilt_setpoint_rad = row(3, setpoint_offset);
-  out.torque_N_m = row(4, 0);
+  run_cases(cases, [&out, T](int c, int k, const double* y) {
+    Response& r = out[c];
+    r.time_s.push_back(k * T);
+    r.tilt_rad.push_back(y[0]);
+    r.ground_speed_m_s.push_back(y[1]);
+    r.wheel_command_rad_s.push_back(y[2]);
+    r.tilt_setpoint_rad.push_back(y[3]);
+    r.torque_N_m.push_back(y[4]);
+  });
   return out;
 }
 
-// The controller's own limits, as ReferenceController applies them: the
-// integrators clamped, the wheel-speed set-point clamped and slew-limited
-// (the acceleration limit), the dc duty clamped. The plant stays linear.
-void ClosedLoop::apply_limits(const Eigen::VectorXd& X, Eigen::VectorXd& next) const {
-  const ControllerDesign& d = design_;
-  auto clamp = [](double v, double limit) { return std::clamp(v, -limit, limit); };
-  double& speed_integral = next[nx_ + z_speed_integral];
-  speed_integral = clamp(speed_integral, d.tilt_setpoint_limit_rad);
-  double& angle_integral = next[nx_ + z_angle_integral];
-  angle_integral = clamp(angle_integral, d.max_wheel_speed_rad_s);
-  const double previous = X[nx_ + z_wheel];
-  const double max_step = d.max_wheel_accel_rad_s2 * d.period_s;
-  double& wheel = next[nx_ + z_wheel];
-  wheel = previous + clamp(clamp(wheel, d.max_wheel_speed_rad_s) - previous, max_step);
-  if (d.structure == ControllerStructure::cascade_with_motor_speed_pid) {
-    next[nx_ + z_motor_integral] = clamp(next[nx_ + z_motor_integral], 1.0);
-    next[nx_ + z_duty] = clamp(next[nx_ + z_duty], 1.0);
+std::vector<ResponseMetrics> ClosedLoop::simulate_metrics(const std::vector<SimulationCase>& cases,
+                                                          const RobotSpec& spec) const {
+  const double T = plant_.period_s;
+  std::vector<ResponseAccumulator> accumulators;
+  accumulators.reserve(cases.size());
+  for (const SimulationCase& c : cases) accumulators.emplace_back(*c.scenario, spec, T);
+  run_cases(cases, [&accumulators, T](int c, int k, const double* y) {
+    accumulators[c].add(k * T, y[0], y[1], y[2], y[3], y[4]);
+  });
+  std::vector<ResponseMetrics> out;
+  for (const ResponseAccumulator& a : accumulators) out.push_back(a.finish());
+  return out;
+}
+
+// The cases run side by side, one column each: one matrix product per step
+// for all of them, and their limits and friction, which are sequential
+// within a case, interleave across cases. sink(case, step, signals) gets
+// the signals (tilt, ground speed, wheel, tilt set-point, torque) of each
+// step.
+template <class Sink>
+void ClosedLoop::run_cases(const std::vector<SimulationCase>& cases, Sink&& sink) const {
+  const double T = plant_.period_s;
+  const int n = nx_ + nz_, m = static_cast<int>(cases.size());
+  const int push_steps = push_intervals(kPushDuration_s, T);
+  const bool encoder = design_.structure == ControllerStructure::cascade_with_motor_speed_pid;
+  const double counts_per_rad = design_.counts_per_rad;
+  struct Run {
+    int steps = 0, push_step = -1;
+    double speed_command = 0, bias = 0, setpoint_offset = 0;
+    Eigen::VectorXd drive, push;
+    double wheel_angle = 0, last_counts = 0;  // encoder
+  };
+  std::vector<Run> runs(m);
+  const int rows = n <= kPadded ? kPadded : n;  // see multiply_closed_loop
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(rows, m), next = Eigen::MatrixXd::Zero(rows, m);
+  Eigen::VectorXd residual;
+  int longest = 0;
+  for (int c = 0; c < m; ++c) {
+    const Scenario& sc = *cases[c].scenario;
+    Run& run = runs[c];
+    run.steps = static_cast<int>(std::lround(sc.duration_s / T));
+    run.push_step = sc.push_N_s != 0 ? static_cast<int>(std::lround(sc.push_at_s / T)) : -1;
+    longest = std::max(longest, run.steps);
+    // Released at rest at the initial tilt, the DLPF settled on it, the
+    // filter seeded from the accelerometer's reading of it (plus the error
+    // one noisy reading may have). From boot the filter reads the
+    // accelerometer's bias as tilt; a scenario that starts balanced starts
+    // trimmed, and by superposition the trim drops out (exactly so without
+    // the friction and the encoder's counts).
+    auto x = X.col(c);
+    x.head(nx_) += plant_.tilt.transpose() * sc.initial_tilt_rad;
+    x[nx_ - 3] = -standard_gravity_m_s2 * sc.initial_tilt_rad;  // accel_x after its DLPF
+    run.bias = sc.starts_balanced() ? 0.0 : plant_.accel_tilt_bias_rad;
+    x[nx_ + z_tilt] = plant_.accel_tilt.dot(x.head(nx_)) + run.bias + cases[c].estimate_error_rad;
+    if (sc.starts_balanced() && plant_.accel_tilt_bias_rad != 0) {
+      if (residual.size() == 0) residual = trim_residual();
+      x.head(n) += residual;
+    }
+    run.speed_command = sc.speed_step_m_s;
+    run.drive = B_ref_ * run.speed_command + B_noise_.col(0) * run.bias;  // constant inputs
+    run.push = Eigen::VectorXd::Zero(n);
+    run.push.head(nx_) = plant_.push_response * (sc.push_N_s / push_steps);
+    run.setpoint_offset = setpoint_[nz_ + 3] * run.speed_command + setpoint_[nz_] * run.bias;
   }
+  const Eigen::VectorXd travel_input = Gz_.col(2);
+  for (int k = 0; k < longest; ++k) {
+    for (int c = 0; c < m; ++c) {
+      Run& run = runs[c];
+      if (k >= run.steps) continue;
+      if (run.push_step >= 0 && k >= run.push_step && k < run.push_step + push_steps) X.col(c).head(n) += run.push;
+      double y[5];
+      signals(X.col(c).data(), y);
+      y[3] += run.setpoint_offset;
+      sink(c, k, y);
+    }
+    multiply_closed_loop(X, next);
+    for (int c = 0; c < m; ++c) {
+      Run& run = runs[c];
+      const double* x = X.col(c).data();
+      double* x_next = next.col(c).data();
+      for (int i = 0; i < n; ++i) x_next[i] += run.drive[i];
+      if (encoder) {
+        // The encoder counts whole counts of the wheel's angle, as the
+        // plant's floor(angle * counts/rad); the controller differences counts.
+        double travel = 0;
+        for (int i = 0; i < nx_; ++i) travel += plant_.wheel_travel[i] * x[i];
+        run.wheel_angle += travel;
+        const double counts = std::floor(run.wheel_angle * counts_per_rad);
+        const double error = (counts - run.last_counts) / counts_per_rad - travel;
+        run.last_counts = counts;
+        for (int i = 0; i < nz_; ++i) x_next[nx_ + i] += travel_input[i] * error;
+      }
+      apply_limits(x, x_next, run.speed_command);
+      apply_friction(x_next);
+    }
+    X.swap(next);
+  }
+}
+
+// The balanced scenarios' state is a deviation from the trimmed equilibrium
+// X* of the loop with the bias, (I - A) X* = d. Booted with the filter
+// reading the bias as tilt (X0), the linear loop is A^N (X0 - X*) away from
+// X* after the N steps of the trim: that is where the scenario starts.
+Eigen::VectorXd ClosedLoop::trim_residual() const {
+  const int n = nx_ + nz_;
+  const double bias = plant_.accel_tilt_bias_rad;
+  const Eigen::VectorXd d = B_noise_.col(0) * bias;
+  Eigen::VectorXd boot = Eigen::VectorXd::Zero(n);
+  boot[nx_ + z_tilt] = bias;
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::VectorXd trimmed = (I - A_).fullPivLu().solve(d);
+  // A^N by squaring.
+  long steps = std::lround(kTrimDuration_s / plant_.period_s);
+  Eigen::MatrixXd power = I, square = A_;
+  for (; steps > 0; steps >>= 1) {
+    if (steps & 1) power = power * square;
+    square = square * square;
+  }
+  return power * (boot - trimmed);
+}
+
+// The five signals of the closed-loop state X (the set-point without its
+// constant terms).
+void ClosedLoop::signals(const double* X, double* y) const {
+  for (int i = 0; i < 5; ++i) {
+    double sum = 0;
+    for (int k = output_start_[i]; k < output_start_[i + 1]; ++k) sum += output_[k] * X[output_column_[k]];
+    y[i] = sum;
+  }
+}
+
+// next = A X for a few columns. For these sizes (n about 15) a general
+// matrix product spends more on packing its operands than on the products:
+// a loop of n up to kPadded runs as a fixed-size product, zero-padded.
+void ClosedLoop::multiply_closed_loop(const Eigen::MatrixXd& X, Eigen::MatrixXd& next) const {
+  const int m = static_cast<int>(X.cols());
+  if (A_.rows() <= kPadded) {
+    for (int c = 0; c < m; ++c)
+      Eigen::Map<Eigen::Matrix<double, kPadded, 1>>(next.col(c).data()).noalias() =
+          padded_A_ * Eigen::Map<const Eigen::Matrix<double, kPadded, 1>>(X.col(c).data());
+    return;
+  }
+  next.noalias() = A_ * X;
+}
+
+// The controller's own limits, as ReferenceController applies them and in
+// its order: the speed integrator and the tilt set-point clamped, the angle
+// integrator and the wheel-speed target clamped, the set-point slew-limited
+// (the acceleration limit), then the dc motor-speed PID on the limited
+// set-point with its integrator and duty clamped. The filters (tilt, rate,
+// encoder speed) have no limits: their linear update stands. Every entry
+// downstream of a limit is recomputed, so a limit reaches the loops inside it
+// (the motor PID sees the slew-limited set-point, as on the robot).
+// X: the closed-loop state before the step; next: after it.
+void ClosedLoop::apply_limits(const double* X, double* next, double speed_command_m_s) const {
+  const ControllerDesign& d = design_;
+  const CascadeGains& g = d.gains;
+  const double T = d.period_s;
+  const bool dc = d.structure == ControllerStructure::cascade_with_motor_speed_pid;
+  auto clamp = [](double v, double limit) { return std::clamp(v, -limit, limit); };
+  const double* zp = X + nx_;
+  double* z = next + nx_;
+  const double wheel_rate = dc ? z[z_wheel_speed] : zp[z_wheel];
+  const double speed_error = speed_command_m_s - (wheel_rate + z[z_rate]) * d.wheel_radius_m;
+  z[z_speed_integral] = clamp(zp[z_speed_integral] + g.speed_ki * speed_error * T, d.tilt_setpoint_limit_rad);
+  const double setpoint = clamp(g.speed_kp * speed_error + z[z_speed_integral], d.tilt_setpoint_limit_rad);
+  const double error = z[z_tilt] - setpoint;
+  z[z_angle_integral] = clamp(zp[z_angle_integral] + g.angle_ki * error * T, d.max_wheel_speed_rad_s);
+  const double target =
+      clamp(g.angle_kp * error + z[z_angle_integral] + g.angle_kd * z[z_rate], d.max_wheel_speed_rad_s);
+  z[z_wheel] = zp[z_wheel] + clamp(target - zp[z_wheel], d.max_wheel_accel_rad_s2 * T);
+  if (!dc) return;
+  const double motor_error = z[z_wheel] - z[z_wheel_speed];
+  z[z_motor_integral] = clamp(zp[z_motor_integral] + g.motor_ki * motor_error * T, 1.0);
+  z[z_duty] = clamp(g.motor_kp * motor_error + z[z_motor_integral] +
+                        g.motor_kd * (motor_error - zp[z_motor_error]) / T,
+                    1.0);
+  z[z_motor_error] = motor_error;
+}
+
+// Coulomb friction on the motor shaft over one period, as time-stepping
+// contact solvers treat it: it opposes the wheel's motion with its full
+// torque unless that would reverse the motion within the period; then the
+// wheel sticks (it ends the period at rest relative to the body) and the
+// friction is whatever holds it there. next: the plant state after the step.
+void ClosedLoop::apply_friction(double* next) const {
+  const double F = plant_.coulomb_friction_duty;
+  if (F <= 0 || !(friction_per_duty_ > 0)) return;
+  double free = 0;
+  for (int i = 0; i < nx_; ++i) free += plant_.wheel_rate[i] * next[i];
+  double f = 0;
+  if (free > F * friction_per_duty_) f = -F;
+  else if (free < -F * friction_per_duty_) f = F;
+  else f = -free / friction_per_duty_;
+  for (int i = 0; i < nx_; ++i) next[i] += plant_.Bd[i] * f;
 }
 
 std::complex<double> ClosedLoop::loop_gain(double frequency_hz) const {
@@ -442,34 +618,50 @@ double ClosedLoop::noise_rms_wheel_rad_s(double gyro_sigma_rad_s, double accel_t
   return std::sqrt(std::max(0.0, var));
 }
 
+ResponseAccumulator::ResponseAccumulator(const Scenario& scenario, const RobotSpec& spec, double period_s)
+    : sc_(scenario), req_(spec.requirements), T_(period_s) {}
+
+void ResponseAccumulator::add(double time_s, double tilt, double ground_speed, double wheel, double setpoint,
+                              double torque) {
+  ResponseMetrics& m = m_;
+  const double speed_error = ground_speed - sc_.speed_step_m_s;
+  const double tilt_bands = std::fabs(tilt) / req_.settling_band_rad;
+  const double speed_bands = std::fabs(speed_error) / req_.settling_band_speed_m_s;
+  if (tilt_bands > 1 || speed_bands > 1) last_outside_ = count_;
+  if (time_s >= req_.settling_time_s) m.late_excess = std::max({m.late_excess, tilt_bands, speed_bands});
+  m.itae += time_s * (settle_abs(tilt / req_.settling_band_rad) + settle_abs(speed_error / req_.settling_band_speed_m_s)) *
+            T_;
+  m.peak_tilt_rad = std::max(m.peak_tilt_rad, std::fabs(tilt));
+  m.peak_wheel_rad_s = std::max(m.peak_wheel_rad_s, std::fabs(wheel));
+  if (count_ > 0) {
+    const double change = wheel - last_wheel_;
+    m.peak_wheel_accel_rad_s2 = std::max(m.peak_wheel_accel_rad_s2, std::fabs(change) / T_);
+    m.effort += change * change;
+  }
+  last_wheel_ = wheel;
+  m.peak_tilt_setpoint_rad = std::max(m.peak_tilt_setpoint_rad, std::fabs(setpoint));
+  m.peak_torque_N_m = std::max(m.peak_torque_N_m, std::fabs(torque));
+  if (sc_.initial_tilt_rad != 0) opposite_ = std::max(opposite_, -tilt * (sc_.initial_tilt_rad > 0 ? 1 : -1));
+  if (sc_.speed_step_m_s != 0) speed_over_ = std::max(speed_over_, speed_error * (sc_.speed_step_m_s > 0 ? 1 : -1));
+  ++count_;
+}
+
+ResponseMetrics ResponseAccumulator::finish() const {
+  ResponseMetrics m = m_;
+  m.settling_time_s = last_outside_ < 0 ? 0.0 : (last_outside_ + 1) * T_;
+  if (sc_.initial_tilt_rad != 0) m.overshoot_fraction = opposite_ / std::fabs(sc_.initial_tilt_rad);
+  else if (sc_.speed_step_m_s != 0) m.overshoot_fraction = speed_over_ / std::fabs(sc_.speed_step_m_s);
+  return m;
+}
+
 ResponseMetrics evaluate_response(const Response& r, const Scenario& sc, const RobotSpec& spec) {
-  ResponseMetrics m;
-  const auto& req = spec.requirements;
   const size_t n = r.time_s.size();
   const double T = n > 1 ? r.time_s[1] - r.time_s[0] : spec.mcu.control_period_s();
-  int last_outside = -1;
-  double opposite = 0, speed_over = 0;
-  for (size_t k = 0; k < n; ++k) {
-    const double tilt = r.tilt_rad[k], speed_error = r.ground_speed_m_s[k] - sc.speed_step_m_s;
-    if (std::fabs(tilt) > req.settling_band_rad || std::fabs(speed_error) > req.settling_band_speed_m_s)
-      last_outside = static_cast<int>(k);
-    m.itae += r.time_s[k] * (settle_abs(tilt / req.settling_band_rad) +
-                             settle_abs(speed_error / req.settling_band_speed_m_s)) * T;
-    m.peak_tilt_rad = std::max(m.peak_tilt_rad, std::fabs(tilt));
-    m.peak_wheel_rad_s = std::max(m.peak_wheel_rad_s, std::fabs(r.wheel_command_rad_s[k]));
-    if (k > 0)
-      m.peak_wheel_accel_rad_s2 =
-          std::max(m.peak_wheel_accel_rad_s2, std::fabs(r.wheel_command_rad_s[k] - r.wheel_command_rad_s[k - 1]) / T);
-    m.peak_tilt_setpoint_rad = std::max(m.peak_tilt_setpoint_rad, std::fabs(r.tilt_setpoint_rad[k]));
-    m.peak_torque_N_m = std::max(m.peak_torque_N_m, std::fabs(r.torque_N_m[k]));
-    if (sc.initial_tilt_rad != 0) opposite = std::max(opposite, -tilt * (sc.initial_tilt_rad > 0 ? 1 : -1));
-    if (sc.speed_step_m_s != 0)
-      speed_over = std::max(speed_over, (r.ground_speed_m_s[k] - sc.speed_step_m_s) * (sc.speed_step_m_s > 0 ? 1 : -1));
-  }
-  m.settling_time_s = last_outside < 0 ? 0.0 : (last_outside + 1) * T;
-  if (sc.initial_tilt_rad != 0) m.overshoot_fraction = opposite / std::fabs(sc.initial_tilt_rad);
-  else if (sc.speed_step_m_s != 0) m.overshoot_fraction = speed_over / std::fabs(sc.speed_step_m_s);
-  return m;
+  ResponseAccumulator a(sc, spec, T);
+  for (size_t k = 0; k < n; ++k)
+    a.add(r.time_s[k], r.tilt_rad[k], r.ground_speed_m_s[k], r.wheel_command_rad_s[k], r.tilt_setpoint_rad[k],
+          r.torque_N_m[k]);
+  return a.finish();
 }
 
 }  // namespace upright

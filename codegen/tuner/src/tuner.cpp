@@ -27,6 +27,9 @@ struct Parameter {
 // this small is well inside the headroom the limits already keep.
 constexpr double kFeasibilityTolerance = 1e-3;
 
+// Ipopt iterations every starting point gets before the best one goes on.
+constexpr int kScreenIterations = 10;
+
 std::vector<Parameter> parameters(const RobotSpec& spec) {
   std::vector<Parameter> p = {
       {"filter_time_constant_s", &CascadeGains::filter_time_constant_s, 0.05, 5.0},
@@ -83,9 +86,12 @@ std::vector<CascadeGains> starting_points(const TuningProblem& problem, int coun
     const CascadeGains g = gains_of(params, x.data(), base);
     const ClosedLoop loop(problem.plants().front(), make_controller_design(spec, g));
     if (loop.spectral_radius() >= 1.0) continue;
+    const auto& scenarios = spec.requirements.scenarios;
+    std::vector<SimulationCase> cases;
+    for (const Scenario& sc : scenarios) cases.push_back({&sc, 0.0});
+    const std::vector<ResponseMetrics> results = loop.simulate_metrics(cases, spec);
     double itae = 0;
-    for (const Scenario& sc : spec.requirements.scenarios)
-      itae += evaluate_response(loop.simulate(sc), sc, spec).itae / sc.duration_s;
+    for (size_t i = 0; i < scenarios.size(); ++i) itae += results[i].itae / scenarios[i].duration_s;
     if (std::isfinite(itae)) stable.push_back({itae, g});
   }
   std::sort(stable.begin(), stable.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -175,8 +181,9 @@ class GainNlp : public Ipopt::TNLP {
                              Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
-    if (progress_) fmt::print(*progress_, "  start {} iter {:3d}  objective {:10.4f}  infeasibility {:.2e}\n",
-                              start_index_, iter, obj, inf_pr);
+    if (progress_)
+      fmt::print(*progress_, "  {} iter {:3d}  objective {:10.4f}  infeasibility {:.2e}\n",
+                 start_index_ < 0 ? std::string("best   ") : fmt::format("start {}", start_index_), iter, obj, inf_pr);
     return true;
   }
 
@@ -192,7 +199,10 @@ class GainNlp : public Ipopt::TNLP {
   int iterations() const { return iterations_; }
 
  private:
-  static constexpr double kStep = 1e-5;  // relative change of a gain (forward differences)
+  // Relative change of a gain (forward differences). The DC model's friction
+  // and encoder counts make its metrics piecewise: differenced across one of
+  // their small jumps, a 1e-5 step gave gradients of 1e4 and Ipopt wandered.
+  static constexpr double kStep = 1e-3;
 
   const DesignEvaluation& at(const Ipopt::Number* x, int n) {
     std::vector<double> key(x, x + n);
@@ -263,7 +273,7 @@ CascadeGains polish(const TuningProblem& problem, CascadeGains gains, int& evalu
   std::vector<double> x(params.size());
   for (size_t i = 0; i < params.size(); ++i) x[i] = std::log(gains.*params[i].field);
   double best = merit(problem.evaluate(gains));
-  for (double step = 0.08; step > 0.004; step *= 0.5) {
+  for (double step = 0.08; step > 0.019; step *= 0.5) {
     bool improved = true;
     while (improved) {
       improved = false;
@@ -296,23 +306,31 @@ TuneResult tune(const RobotSpec& spec, const TuneOptions& options) {
   int total_iterations = 0;
   if (options.progress) fmt::print(*options.progress, "tuning {}: {} parameters, {} robustness corners, {} starts\n",
                                    spec.name, parameters(spec).size(), problem.plants().size(), starts.size());
-  for (size_t s = 0; s < starts.size(); ++s) {
-    Ipopt::SmartPtr<GainNlp> nlp = new GainNlp(problem, starts[s], options.progress, static_cast<int>(s));
+  // Every start gets a short run; the best of them goes on for the rest of
+  // the iterations (most starts are far from feasible after the screen and
+  // would not catch up: a full run each cost 4x the time for the same design).
+  const int screen = std::min(options.max_iterations, kScreenIterations);
+  auto run = [&](const CascadeGains& from, int iterations, int index) {
+    Ipopt::SmartPtr<GainNlp> nlp = new GainNlp(problem, from, options.progress, index);
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     app->Options()->SetIntegerValue("print_level", 0);
     app->Options()->SetStringValue("sb", "yes");
     app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-    app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+    app->Options()->SetIntegerValue("max_iter", iterations);
     app->Options()->SetNumericValue("tol", 1e-5);
     app->Options()->SetNumericValue("acceptable_tol", 1e-3);
     app->Options()->SetStringValue("mu_strategy", "adaptive");
-    if (app->Initialize() != Ipopt::Solve_Succeeded) continue;
+    if (app->Initialize() != Ipopt::Solve_Succeeded) return false;
     app->OptimizeTNLP(nlp);
     total_iterations += nlp->iterations();
     const CascadeGains gains = nlp->result();
     const double score = merit(problem.evaluate(gains));
     if (score < best_score) best_score = score, best.gains = gains;
-  }
+    return true;
+  };
+  bool any = false;
+  for (size_t s = 0; s < starts.size(); ++s) any = run(starts[s], screen, static_cast<int>(s)) || any;
+  if (any && options.max_iterations > screen) run(best.gains, options.max_iterations - screen, -1);
   if (!starts.empty()) {
     int evaluations = 0;
     best.gains = polish(problem, best.gains, evaluations);

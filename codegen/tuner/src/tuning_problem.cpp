@@ -12,26 +12,6 @@ namespace upright {
 
 namespace {
 
-// Worst distance outside the settling bands from the required settling time on.
-double settling_excess(const Response& r, const Scenario& sc, const RequirementsSpec& req) {
-  double worst = 0;
-  for (size_t k = 0; k < r.time_s.size(); ++k) {
-    if (r.time_s[k] < req.settling_time_s) continue;
-    worst = std::max({worst, std::fabs(r.tilt_rad[k]) / req.settling_band_rad,
-                      std::fabs(r.ground_speed_m_s[k] - sc.speed_step_m_s) / req.settling_band_speed_m_s});
-  }
-  return worst;
-}
-
-double effort(const Response& r) {
-  double sum = 0;
-  for (size_t k = 1; k < r.wheel_command_rad_s.size(); ++k) {
-    const double d = r.wheel_command_rad_s[k] - r.wheel_command_rad_s[k - 1];
-    sum += d * d;
-  }
-  return sum;
-}
-
 // The linear model has no saturation and no sensor noise; the nonlinear
 // plant overshoots a few percent more (MIL: 41 % where this model said 38 %,
 // 40.8 % where it said 38 %).
@@ -39,6 +19,30 @@ double effort(const Response& r) {
 // torque limit is the pull-out torque itself: the model's torque is the
 // stepper's own spring, and 95 % of it was not reachable at the heavy corner.
 constexpr double kHeadroom = 0.95;
+
+// The complementary filter starts from one accelerometer reading; its noise
+// (MIL, DC robot: 0.28 deg = 1.8 sigma at 10 deg) moves the start of a
+// recovery from a tilt, and a large recovery runs into the acceleration limit,
+// so its overshoot follows the start (+5 points for those 0.28 deg). The
+// requirements must hold for a start this many sigmas off either way.
+constexpr double kSeedErrorSigmas = 3.0;
+
+// Requirements of two runs of one scenario: the worse of each; the
+// objective's ITAE: their mean.
+ResponseMetrics worse_of(const ResponseMetrics& a, const ResponseMetrics& b) {
+  ResponseMetrics w;
+  w.settling_time_s = std::max(a.settling_time_s, b.settling_time_s);
+  w.overshoot_fraction = std::max(a.overshoot_fraction, b.overshoot_fraction);
+  w.peak_tilt_rad = std::max(a.peak_tilt_rad, b.peak_tilt_rad);
+  w.peak_wheel_rad_s = std::max(a.peak_wheel_rad_s, b.peak_wheel_rad_s);
+  w.peak_wheel_accel_rad_s2 = std::max(a.peak_wheel_accel_rad_s2, b.peak_wheel_accel_rad_s2);
+  w.peak_tilt_setpoint_rad = std::max(a.peak_tilt_setpoint_rad, b.peak_tilt_setpoint_rad);
+  w.peak_torque_N_m = std::max(a.peak_torque_N_m, b.peak_torque_N_m);
+  w.late_excess = std::max(a.late_excess, b.late_excess);
+  w.itae = 0.5 * (a.itae + b.itae);
+  w.effort = 0.5 * (a.effort + b.effort);
+  return w;
+}
 
 }  // namespace
 
@@ -65,9 +69,25 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
     e.metrics.max_spectral_radius = std::max(e.metrics.max_spectral_radius, rho);
     add(e.constraints, fmt::format("spectral_radius[{}]", plant.corner), (rho - req.max_spectral_radius) * 100,
         fmt::format("spectral radius {:.5f}, allowed {:.5f}", rho, req.max_spectral_radius));
+    // A scenario released from a tilt runs twice, with the filter seeded
+    // kSeedErrorSigmas of accelerometer noise above and below the reading:
+    // the requirements hold for both, the objective takes their mean.
+    const double seed_error = kSeedErrorSigmas * plant.accel_tilt_noise_rad;
+    std::vector<SimulationCase> cases;
     for (const Scenario& sc : req.scenarios) {
-      const Response r = loop.simulate(sc);
-      const ResponseMetrics m = evaluate_response(r, sc, spec_);
+      if (sc.starts_balanced()) {
+        cases.push_back({&sc, 0.0});
+      } else {
+        cases.push_back({&sc, seed_error});
+        cases.push_back({&sc, -seed_error});
+      }
+    }
+    const std::vector<ResponseMetrics> results = loop.simulate_metrics(cases, spec_);
+    size_t next_case = 0;
+    for (const Scenario& sc : req.scenarios) {
+      ResponseMetrics m = results[next_case++];
+      if (!sc.starts_balanced()) m = worse_of(m, results[next_case++]);
+      const double excess = m.late_excess;
       const std::string where = fmt::format("{} @ {}", sc.name, plant.corner);
       add(e.settling, fmt::format("settling[{}]", where), m.settling_time_s - req.settling_time_s,
           fmt::format("settles in {:.3f} s, required {:.3f} s", m.settling_time_s, req.settling_time_s));
@@ -75,7 +95,6 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
         e.metrics.worst_settling_time_s = m.settling_time_s;
         e.metrics.worst_corner = where;
       }
-      const double excess = settling_excess(r, sc, req);
       e.objective += (nominal ? 1.0 : 0.5 / (plants_.size() - 1)) * m.itae / sc.duration_s;
       e.objective += 100.0 * std::max(0.0, excess - 0.5) * std::max(0.0, excess - 0.5);
       auto track = [&where](double value, double& peak, std::string& at) {
@@ -88,7 +107,7 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
       const double available = stepper ? stepper_law.pull_out_torque_N_m(m.peak_wheel_rad_s) : plant.peak_torque_N_m;
       track(m.peak_torque_N_m / available, torque_ratio, torque_at);
       if (nominal) {
-        e.objective += 1e-3 * effort(r);
+        e.objective += 1e-3 * m.effort;
         ScenarioMetrics s;
         s.scenario = sc.name;
         s.corner = plant.corner;

@@ -3,10 +3,14 @@
 // magnetic spring or the DC motor's back-EMF), the MPU6050's DLPF lag on each
 // sensed channel, a zero-order hold at the control period, one period of
 // computation delay, and the cascade of ControllerDesign. Its eigenvalues,
-// margins and noise are those of the cascade without its saturations; its
-// scenario simulations apply the controller's clamps and acceleration limit
-// (the plant stays linear). Everything the tuner optimises and reports is
-// computed here.
+// margins and noise are those of the cascade without its saturations. Its
+// scenario simulations add what the nonlinear plant showed to matter (MIL,
+// bench/tune/loop_vs_mil): the controller's clamps and acceleration limit in
+// the controller's own order (the DC motor PID sees the slew-limited
+// set-point), the DC gearbox's Coulomb friction (stick-slip), the encoder's
+// whole counts, the accelerometer bias's gain and offset, and what is left of
+// the start-up transient after the trim; the plant's dynamics stay linear.
+// Everything the tuner optimises and reports is computed here.
 #pragma once
 
 #include <complex>
@@ -39,6 +43,14 @@ struct LoopPlant {
   // error the speed loop's integrator must work off (gyro bias is calibrated
   // out at start, accelerometer bias is not).
   double accel_tilt_bias_rad = 0;
+  // dc: the gearbox's Coulomb friction as the duty that gives its torque.
+  // The linearisation leaves it out (a dead band, not a slope); the scenario
+  // simulations apply it, because on this robot it is what sets the loop's
+  // behaviour near rest (stick-slip: MIL's +-2 deg limit cycles).
+  double coulomb_friction_duty = 0;
+  // RMS of one accelerometer tilt reading's noise (the MPU6050 model's
+  // convention: density times the square root of the DLPF's bandwidth).
+  double accel_tilt_noise_rad = 0;
   std::string corner = "nominal";
 };
 
@@ -57,8 +69,21 @@ std::vector<Corner> robustness_corners(const RobotSpec& spec);
 inline constexpr double kPushDuration_s = 0.02;
 int push_intervals(double duration_s, double period_s);
 
+// A scenario that starts balanced (a push, a speed step) follows this long
+// of balancing from boot, in the linear model and on the nonlinear plant
+// (MilOptions::trim_s) alike: whatever of the accelerometer bias's start-up
+// transient is left after it is part of the scenario.
+inline constexpr double kTrimDuration_s = 6.0;
+
 struct Response {
   std::vector<double> time_s, tilt_rad, ground_speed_m_s, wheel_command_rad_s, tilt_setpoint_rad, torque_N_m;
+};
+
+// One simulation: a scenario, and the error of the tilt estimate the
+// complementary filter starts from.
+struct SimulationCase {
+  const Scenario* scenario = nullptr;
+  double estimate_error_rad = 0;
 };
 
 struct LoopMargins {
@@ -79,6 +104,25 @@ struct ResponseMetrics {
   double peak_tilt_setpoint_rad = 0;
   double peak_torque_N_m = 0;
   double itae = 0;              // integral of t (|tilt|/band + |speed error|/band) dt
+  double late_excess = 0;       // from the required settling time on: the largest |tilt| or |speed error|, in bands
+  double effort = 0;            // sum of the squared changes of the wheel signal from step to step, (rad/s)^2
+};
+
+// The metrics of a response, accumulated sample by sample.
+class ResponseAccumulator {
+ public:
+  ResponseAccumulator(const Scenario& scenario, const RobotSpec& spec, double period_s);
+  void add(double time_s, double tilt_rad, double ground_speed_m_s, double wheel_rad_s, double tilt_setpoint_rad,
+           double torque_N_m);
+  ResponseMetrics finish() const;
+
+ private:
+  const Scenario& sc_;          // both outlive the accumulator
+  const RequirementsSpec& req_;
+  double T_;
+  ResponseMetrics m_;
+  long count_ = 0, last_outside_ = -1;
+  double last_wheel_ = 0, opposite_ = 0, speed_over_ = 0;
 };
 
 class ClosedLoop {
@@ -87,7 +131,13 @@ class ClosedLoop {
 
   double spectral_radius() const;
   std::vector<std::complex<double>> eigenvalues() const;
-  Response simulate(const Scenario& scenario) const;
+  // estimate_error_rad: added to the tilt estimate the filter starts from
+  // (the accelerometer reading it is seeded from is noisy).
+  Response simulate(const Scenario& scenario, double estimate_error_rad = 0) const;
+  std::vector<Response> simulate(const std::vector<SimulationCase>& cases) const;
+  // The metrics of each case (evaluate_response of its response), without
+  // keeping the responses.
+  std::vector<ResponseMetrics> simulate_metrics(const std::vector<SimulationCase>& cases, const RobotSpec& spec) const;
   LoopMargins margins() const;
   // Frequency response of the loop broken at the actuator input (negative-
   // feedback convention: the closed loop is 1 / (1 + L)).
@@ -97,7 +147,13 @@ class ClosedLoop {
   int state_count() const { return static_cast<int>(A_.rows()); }
 
  private:
-  void apply_limits(const Eigen::VectorXd& X, Eigen::VectorXd& next) const;
+  template <class Sink>
+  void run_cases(const std::vector<SimulationCase>& cases, Sink&& sink) const;
+  void signals(const double* X, double* y) const;
+  Eigen::VectorXd trim_residual() const;
+  void multiply_closed_loop(const Eigen::MatrixXd& X, Eigen::MatrixXd& next) const;
+  void apply_friction(double* next) const;
+  void apply_limits(const double* X, double* next, double speed_command_m_s) const;
 
   const LoopPlant& plant_;
   ControllerDesign design_;
@@ -110,9 +166,14 @@ class ClosedLoop {
   Eigen::RowVectorXd applied_;  // controller state entry the plant receives (one period late)
   Eigen::RowVectorXd setpoint_; // tilt set-point as a row on [z_prev; m; r]
   Eigen::MatrixXd outputs_;     // signal rows on the closed-loop state
+  static constexpr int kPadded = 16;
+  Eigen::Matrix<double, kPadded, kPadded> padded_A_;  // A_ zero-padded, when it fits
+  std::vector<int> output_start_, output_column_;  // its nonzero entries, row by row
+  std::vector<double> output_;
   Eigen::MatrixXd open_A_;      // the loop broken at the actuator input
   Eigen::VectorXd open_B_;
   Eigen::RowVectorXd open_C_;
+  double friction_per_duty_ = 0;
 };
 
 ResponseMetrics evaluate_response(const Response& r, const Scenario& scenario, const RobotSpec& spec);

@@ -3,8 +3,10 @@
 // step rate that sensor noise causes; the constraints are the spec's
 // requirements at every robustness corner (spectral radius, settling, peak
 // wheel speed, acceleration, tilt set-point and torque) and its stability
-// margins at the nominal point. Everything is evaluated on LoopModel; the
-// gradients are central finite differences in log-gain space.
+// margins at the nominal point. A recovery from a tilt must meet them with
+// the filter seeded 3 sigma of accelerometer noise off either way.
+// Everything is evaluated on LoopModel; the gradients are forward finite
+// differences in log-gain space; a compass search polishes Ipopt's result.
 #pragma once
 
 #include <iosfwd>
@@ -18,6 +20,8 @@ namespace upright {
 
 struct TuneOptions {
   std::ostream* progress = nullptr;  // iteration lines; null: quiet
+  // Every start runs a short screen (10 Ipopt iterations, at most this many);
+  // the best of them then goes on up to max_iterations.
   int max_iterations = 40;
   int starts = 4;                    // deterministic starting points from a random search
 };

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "upright/controller_design.hpp"
+#include "upright/loop_model.hpp"
 #include "upright/plant.hpp"
 #include "upright/reference_controller.hpp"
 #include "upright/spec.hpp"
@@ -51,7 +52,7 @@ struct MilOptions {
   // A scenario that starts balanced (Scenario::starts_balanced) is preceded by
   // this long of balancing from upright: the speed integrator takes up the
   // accelerometer's bias before the push or the speed step. Not recorded.
-  double trim_s = 6.0;
+  double trim_s = kTrimDuration_s;  // codegen/tuner's loop model assumes the same
   bool stop_when_fallen = true;
   PlantOptions plant;
 };
