@@ -63,7 +63,9 @@ void add_tune_command(CLI::App& app) {
   cmd->add_option("--generated", args->generated, "folder holding generated/<robot>/");
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   cmd->add_option("--starts", args->options.starts, "starting points for Ipopt (default 4)")->check(CLI::Range(1, 20));
-  cmd->add_option("--max-iterations", args->options.max_iterations, "Ipopt iterations per start (default 40)")
+  cmd->add_option("--max-iterations", args->options.max_iterations,
+                  "Ipopt iterations in all: a 10-iteration screen per start, then the best start goes on up to "
+                  "this total (default 50)")
       ->check(CLI::Range(1, 1000));
   cmd->callback([args] {
     const RobotSpec spec = load_spec(args->spec);

@@ -286,10 +286,27 @@ ClosedLoop::ClosedLoop(const LoopPlant& plant, const ControllerDesign& design) :
   outputs_.block(3, nx_, 1, nz_) = setpoint_.head(nz_);
   outputs_.block(4, 0, 1, nx_) = plant.torque;
   if (dc) outputs_.block(4, nx_, 1, nz_) = plant.peak_torque_N_m * applied_;
-  if (n <= kPadded) {
-    padded_A_.setZero();
-    padded_A_.topLeftCorner(n, n) = A_;
+  // The scenario simulations step the plant on [x; applied output] and the
+  // controller by controller_step.
+  plant_step_.resize(nx_, nx_ + 1);
+  plant_step_ << plant.Ad, plant.Bd;
+  if (nx_ + 1 <= kPlantPadded) {
+    padded_plant_.setZero();
+    padded_plant_.topLeftCorner(nx_, nx_ + 1) = plant_step_;
   }
+  applied_index_ = dc ? z_duty : z_wheel;
+  const double T = design.period_s;
+  step_.dc = dc;
+  step_.alpha = design.filter_alpha();
+  step_.one_minus_alpha = 1 - step_.alpha;
+  step_.beta = design.rate_lowpass_beta();
+  step_.wheel_beta = dc ? design.wheel_speed_lowpass_beta() : 0.0;
+  step_.rate = 1 / T;
+  step_.speed_ki_T = design.gains.speed_ki * T;
+  step_.angle_ki_T = design.gains.angle_ki * T;
+  step_.motor_ki_T = design.gains.motor_ki * T;
+  step_.motor_kd_rate = design.gains.motor_kd / T;
+  step_.slew = design.max_wheel_accel_rad_s2 * T;
   output_start_.assign(1, 0);
   for (int i = 0; i < 5; ++i) {
     for (int j = 0; j < n; ++j)
@@ -306,6 +323,11 @@ ClosedLoop::ClosedLoop(const LoopPlant& plant, const ControllerDesign& design) :
   open_B_.head(nx_) = plant.Bd;
   open_C_.resize(n);
   open_C_ << applied_ * Gz_ * Cm, applied_ * Fz_;
+  const Eigen::HessenbergDecomposition<Eigen::MatrixXd> hessenberg(open_A_);
+  open_H_ = hessenberg.matrixH();
+  const Eigen::MatrixXd Q = hessenberg.matrixQ();
+  open_QB_ = Q.transpose() * open_B_;
+  open_CQ_ = open_C_ * Q;
 }
 
 std::vector<std::complex<double>> ClosedLoop::eigenvalues() const {
@@ -364,11 +386,12 @@ std::vector<ResponseMetrics> ClosedLoop::simulate_metrics(const std::vector<Simu
   return out;
 }
 
-// The cases run side by side, one column each: one matrix product per step
-// for all of them, and their limits and friction, which are sequential
-// within a case, interleave across cases. sink(case, step, signals) gets
-// the signals (tilt, ground speed, wheel, tilt set-point, torque) of each
-// step.
+// The cases run side by side, one column each, step by step: the plant by
+// its own matrix on [x; applied output] (the plant's rows of A_, 7 or 8
+// columns instead of A_'s 15 or 16), the controller by controller_step (the
+// controller's rows of A_ with its limits; most of them were overwritten by
+// the limits anyway). sink(case, step, signals) gets the signals (tilt,
+// ground speed, wheel, tilt set-point, torque) of each step.
 template <class Sink>
 void ClosedLoop::run_cases(const std::vector<SimulationCase>& cases, Sink&& sink) const {
   const double T = plant_.period_s;
@@ -379,12 +402,11 @@ void ClosedLoop::run_cases(const std::vector<SimulationCase>& cases, Sink&& sink
   struct Run {
     int steps = 0, push_step = -1;
     double speed_command = 0, bias = 0, setpoint_offset = 0;
-    Eigen::VectorXd drive, push;
+    Eigen::VectorXd push;
     double wheel_angle = 0, last_counts = 0;  // encoder
   };
   std::vector<Run> runs(m);
-  const int rows = n <= kPadded ? kPadded : n;  // see multiply_closed_loop
-  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(rows, m), next = Eigen::MatrixXd::Zero(rows, m);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, m), next = Eigen::MatrixXd::Zero(n, m);
   Eigen::VectorXd residual;
   int longest = 0;
   for (int c = 0; c < m; ++c) {
@@ -409,41 +431,51 @@ void ClosedLoop::run_cases(const std::vector<SimulationCase>& cases, Sink&& sink
       x.head(n) += residual;
     }
     run.speed_command = sc.speed_step_m_s;
-    run.drive = B_ref_ * run.speed_command + B_noise_.col(0) * run.bias;  // constant inputs
     run.push = Eigen::VectorXd::Zero(n);
     run.push.head(nx_) = plant_.push_response * (sc.push_N_s / push_steps);
     run.setpoint_offset = setpoint_[nz_ + 3] * run.speed_command + setpoint_[nz_] * run.bias;
   }
-  const Eigen::VectorXd travel_input = Gz_.col(2);
+  const int nu = nx_ + 1;  // plant state and the applied controller output
+  const bool fixed = nu <= kPlantPadded;
+  Eigen::Matrix<double, kPlantPadded, 1> input = Eigen::Matrix<double, kPlantPadded, 1>::Zero();
+  Eigen::VectorXd dynamic_input(nu);
   for (int k = 0; k < longest; ++k) {
     for (int c = 0; c < m; ++c) {
       Run& run = runs[c];
       if (k >= run.steps) continue;
       if (run.push_step >= 0 && k >= run.push_step && k < run.push_step + push_steps) X.col(c).head(n) += run.push;
-      double y[5];
-      signals(X.col(c).data(), y);
-      y[3] += run.setpoint_offset;
-      sink(c, k, y);
-    }
-    multiply_closed_loop(X, next);
-    for (int c = 0; c < m; ++c) {
-      Run& run = runs[c];
       const double* x = X.col(c).data();
       double* x_next = next.col(c).data();
-      for (int i = 0; i < n; ++i) x_next[i] += run.drive[i];
+      double y[5];
+      signals(x, y);
+      y[3] += run.setpoint_offset;
+      sink(c, k, y);
+      // The plant runs on the output computed a period ago.
+      const double applied = x[nx_ + applied_index_];
+      if (fixed) {
+        for (int i = 0; i < nx_; ++i) input[i] = x[i];
+        input[nx_] = applied;
+        const Eigen::Matrix<double, kPlantPadded, 1> out = padded_plant_ * input;
+        for (int i = 0; i < nx_; ++i) x_next[i] = out[i];
+      } else {
+        dynamic_input << Eigen::Map<const Eigen::VectorXd>(x, nx_), applied;
+        Eigen::Map<Eigen::VectorXd>(x_next, nx_).noalias() = plant_step_ * dynamic_input;
+      }
+      apply_friction(x_next);
+      // The controller samples the plant before the step.
+      double travel = 0;
+      for (int i = 0; i < nx_; ++i) travel += plant_.wheel_travel[i] * x[i];
       if (encoder) {
         // The encoder counts whole counts of the wheel's angle, as the
         // plant's floor(angle * counts/rad); the controller differences counts.
-        double travel = 0;
-        for (int i = 0; i < nx_; ++i) travel += plant_.wheel_travel[i] * x[i];
         run.wheel_angle += travel;
         const double counts = std::floor(run.wheel_angle * counts_per_rad);
-        const double error = (counts - run.last_counts) / counts_per_rad - travel;
+        travel = (counts - run.last_counts) / counts_per_rad;
         run.last_counts = counts;
-        for (int i = 0; i < nz_; ++i) x_next[nx_ + i] += travel_input[i] * error;
       }
-      apply_limits(x, x_next, run.speed_command);
-      apply_friction(x_next);
+      const double accel_tilt = plant_.accel_tilt.dot(Eigen::Map<const Eigen::VectorXd>(x, nx_)) + run.bias;
+      const double gyro = plant_.gyro.dot(Eigen::Map<const Eigen::VectorXd>(x, nx_));
+      controller_step(x + nx_, accel_tilt, gyro, travel, run.speed_command, x_next + nx_);
     }
     X.swap(next);
   }
@@ -481,51 +513,39 @@ void ClosedLoop::signals(const double* X, double* y) const {
   }
 }
 
-// next = A X for a few columns. For these sizes (n about 15) a general
-// matrix product spends more on packing its operands than on the products:
-// a loop of n up to kPadded runs as a fixed-size product, zero-padded.
-void ClosedLoop::multiply_closed_loop(const Eigen::MatrixXd& X, Eigen::MatrixXd& next) const {
-  const int m = static_cast<int>(X.cols());
-  if (A_.rows() <= kPadded) {
-    for (int c = 0; c < m; ++c)
-      Eigen::Map<Eigen::Matrix<double, kPadded, 1>>(next.col(c).data()).noalias() =
-          padded_A_ * Eigen::Map<const Eigen::Matrix<double, kPadded, 1>>(X.col(c).data());
-    return;
-  }
-  next.noalias() = A_ * X;
-}
-
-// The controller's own limits, as ReferenceController applies them and in
-// its order: the speed integrator and the tilt set-point clamped, the angle
-// integrator and the wheel-speed target clamped, the set-point slew-limited
-// (the acceleration limit), then the dc motor-speed PID on the limited
-// set-point with its integrator and duty clamped. The filters (tilt, rate,
-// encoder speed) have no limits: their linear update stands. Every entry
-// downstream of a limit is recomputed, so a limit reaches the loops inside it
+// One step of the controller as ReferenceController computes it, limits
+// and all, in its order: the filters (tilt, rate, encoder speed), which have
+// no limits; the speed integrator and the tilt set-point clamped; the angle
+// integrator and the wheel-speed target clamped; the set-point slew-limited
+// (the acceleration limit); then the dc motor-speed PID on the limited
+// set-point with its integrator and duty clamped. Without the clamps it is
+// linear_step (the closed loop's matrix); a limit reaches the loops inside it
 // (the motor PID sees the slew-limited set-point, as on the robot).
-// X: the closed-loop state before the step; next: after it.
-void ClosedLoop::apply_limits(const double* X, double* next, double speed_command_m_s) const {
+// zp: the controller state before the step; z: after it.
+void ClosedLoop::controller_step(const double* zp, double m_tilt, double m_rate, double m_travel,
+                                 double speed_command_m_s, double* z) const {
   const ControllerDesign& d = design_;
-  const CascadeGains& g = d.gains;
-  const double T = d.period_s;
-  const bool dc = d.structure == ControllerStructure::cascade_with_motor_speed_pid;
+  const StepConstants& k = step_;
   auto clamp = [](double v, double limit) { return std::clamp(v, -limit, limit); };
-  const double* zp = X + nx_;
-  double* z = next + nx_;
-  const double wheel_rate = dc ? z[z_wheel_speed] : zp[z_wheel];
+  z[z_tilt] = k.alpha * (zp[z_tilt] + m_rate * d.period_s) + k.one_minus_alpha * m_tilt;
+  z[z_rate] = zp[z_rate] + k.beta * (m_rate - zp[z_rate]);
+  double wheel_rate = zp[z_wheel];
+  if (k.dc) {
+    z[z_wheel_speed] = zp[z_wheel_speed] + k.wheel_beta * (m_travel * k.rate - zp[z_wheel_speed]);
+    wheel_rate = z[z_wheel_speed];
+  }
   const double speed_error = speed_command_m_s - (wheel_rate + z[z_rate]) * d.wheel_radius_m;
-  z[z_speed_integral] = clamp(zp[z_speed_integral] + g.speed_ki * speed_error * T, d.tilt_setpoint_limit_rad);
-  const double setpoint = clamp(g.speed_kp * speed_error + z[z_speed_integral], d.tilt_setpoint_limit_rad);
+  z[z_speed_integral] = clamp(zp[z_speed_integral] + k.speed_ki_T * speed_error, d.tilt_setpoint_limit_rad);
+  const double setpoint = clamp(d.gains.speed_kp * speed_error + z[z_speed_integral], d.tilt_setpoint_limit_rad);
   const double error = z[z_tilt] - setpoint;
-  z[z_angle_integral] = clamp(zp[z_angle_integral] + g.angle_ki * error * T, d.max_wheel_speed_rad_s);
+  z[z_angle_integral] = clamp(zp[z_angle_integral] + k.angle_ki_T * error, d.max_wheel_speed_rad_s);
   const double target =
-      clamp(g.angle_kp * error + z[z_angle_integral] + g.angle_kd * z[z_rate], d.max_wheel_speed_rad_s);
-  z[z_wheel] = zp[z_wheel] + clamp(target - zp[z_wheel], d.max_wheel_accel_rad_s2 * T);
-  if (!dc) return;
+      clamp(d.gains.angle_kp * error + z[z_angle_integral] + d.gains.angle_kd * z[z_rate], d.max_wheel_speed_rad_s);
+  z[z_wheel] = zp[z_wheel] + clamp(target - zp[z_wheel], k.slew);
+  if (!k.dc) return;
   const double motor_error = z[z_wheel] - z[z_wheel_speed];
-  z[z_motor_integral] = clamp(zp[z_motor_integral] + g.motor_ki * motor_error * T, 1.0);
-  z[z_duty] = clamp(g.motor_kp * motor_error + z[z_motor_integral] +
-                        g.motor_kd * (motor_error - zp[z_motor_error]) / T,
+  z[z_motor_integral] = clamp(zp[z_motor_integral] + k.motor_ki_T * motor_error, 1.0);
+  z[z_duty] = clamp(d.gains.motor_kp * motor_error + z[z_motor_integral] + k.motor_kd_rate * (motor_error - zp[z_motor_error]),
                     1.0);
   z[z_motor_error] = motor_error;
 }
@@ -547,14 +567,32 @@ void ClosedLoop::apply_friction(double* next) const {
   for (int i = 0; i < nx_; ++i) next[i] += plant_.Bd[i] * f;
 }
 
+// (zI - A)^-1 B on the Hessenberg form H = Q' A Q: Gaussian elimination with
+// pivoting between neighbouring rows costs n^2 per frequency instead of n^3.
 std::complex<double> ClosedLoop::loop_gain(double frequency_hz) const {
   const int n = nx_ + nz_;
   const std::complex<double> z = std::polar(1.0, 2 * pi * frequency_hz * plant_.period_s);
-  Eigen::MatrixXcd M = -open_A_.cast<std::complex<double>>();
+  Eigen::MatrixXcd M = -open_H_.cast<std::complex<double>>();
   M.diagonal().array() += z;
-  const Eigen::VectorXcd s = M.partialPivLu().solve(open_B_.cast<std::complex<double>>());
+  Eigen::VectorXcd s = open_QB_.cast<std::complex<double>>();
+  // Upper Hessenberg: one sub-diagonal entry per column to eliminate.
+  for (int k = 0; k + 1 < n; ++k) {
+    if (std::norm(M(k + 1, k)) > std::norm(M(k, k))) {
+      M.row(k).segment(k, n - k).swap(M.row(k + 1).segment(k, n - k));
+      std::swap(s[k], s[k + 1]);
+    }
+    if (M(k + 1, k) == 0.0) continue;
+    const std::complex<double> f = M(k + 1, k) / M(k, k);
+    M.row(k + 1).segment(k, n - k) -= f * M.row(k).segment(k, n - k);
+    s[k + 1] -= f * s[k];
+  }
+  for (int k = n - 1; k >= 0; --k) {
+    std::complex<double> sum = s[k];
+    for (int j = k + 1; j < n; ++j) sum -= M(k, j) * s[j];
+    s[k] = sum / M(k, k);
+  }
   std::complex<double> g = 0;
-  for (int i = 0; i < n; ++i) g += open_C_[i] * s[i];
+  for (int i = 0; i < n; ++i) g += open_CQ_[i] * s[i];
   // The loop closes with v = output delayed one period, as positive feedback.
   return -g / z;
 }

@@ -273,7 +273,10 @@ CascadeGains polish(const TuningProblem& problem, CascadeGains gains, int& evalu
   std::vector<double> x(params.size());
   for (size_t i = 0; i < params.size(); ++i) x[i] = std::log(gains.*params[i].field);
   double best = merit(problem.evaluate(gains));
-  for (double step = 0.08; step > 0.019; step *= 0.5) {
+  // Steps down to 0.02; finer (to 0.0025) only while no feasible design is
+  // found: a design a hair outside a limit is usually a small step from it.
+  auto infeasible = [](double m) { return m >= 1e6; };
+  for (double step = 0.08; step > 0.019 || (infeasible(best) && step > 0.0024); step *= 0.5) {
     bool improved = true;
     while (improved) {
       improved = false;

@@ -151,9 +151,9 @@ class ClosedLoop {
   void run_cases(const std::vector<SimulationCase>& cases, Sink&& sink) const;
   void signals(const double* X, double* y) const;
   Eigen::VectorXd trim_residual() const;
-  void multiply_closed_loop(const Eigen::MatrixXd& X, Eigen::MatrixXd& next) const;
   void apply_friction(double* next) const;
-  void apply_limits(const double* X, double* next, double speed_command_m_s) const;
+  void controller_step(const double* zp, double m_tilt, double m_rate, double m_travel, double speed_command_m_s,
+                       double* z) const;
 
   const LoopPlant& plant_;
   ControllerDesign design_;
@@ -166,13 +166,27 @@ class ClosedLoop {
   Eigen::RowVectorXd applied_;  // controller state entry the plant receives (one period late)
   Eigen::RowVectorXd setpoint_; // tilt set-point as a row on [z_prev; m; r]
   Eigen::MatrixXd outputs_;     // signal rows on the closed-loop state
-  static constexpr int kPadded = 16;
-  Eigen::Matrix<double, kPadded, kPadded> padded_A_;  // A_ zero-padded, when it fits
+  // The plant's step x+ = [Ad Bd] [x; applied], zero-padded to a fixed size
+  // when it fits (a general product of these sizes costs more in packing
+  // than in arithmetic).
+  static constexpr int kPlantPadded = 8;
+  Eigen::MatrixXd plant_step_;
+  Eigen::Matrix<double, kPlantPadded, kPlantPadded> padded_plant_;
+  int applied_index_ = 0;       // the entry of applied_
+  // The controller's coefficients per step.
+  struct StepConstants {
+    bool dc = false;
+    double alpha = 0, one_minus_alpha = 0, beta = 0, wheel_beta = 0, rate = 0;
+    double speed_ki_T = 0, angle_ki_T = 0, motor_ki_T = 0, motor_kd_rate = 0, slew = 0;
+  } step_;
   std::vector<int> output_start_, output_column_;  // its nonzero entries, row by row
   std::vector<double> output_;
   Eigen::MatrixXd open_A_;      // the loop broken at the actuator input
   Eigen::VectorXd open_B_;
   Eigen::RowVectorXd open_C_;
+  Eigen::MatrixXd open_H_;      // open_A_ = Q open_H_ Q', upper Hessenberg
+  Eigen::VectorXd open_QB_;     // Q' open_B_
+  Eigen::RowVectorXd open_CQ_;  // open_C_ Q
   double friction_per_duty_ = 0;
 };
 

@@ -20,9 +20,9 @@ namespace upright {
 
 struct TuneOptions {
   std::ostream* progress = nullptr;  // iteration lines; null: quiet
-  // Every start runs a short screen (10 Ipopt iterations, at most this many);
-  // the best of them then goes on up to max_iterations.
-  int max_iterations = 40;
+  // Ipopt iterations in all: every start runs a short screen (10 iterations,
+  // at most this many); the best of them then goes on up to this total.
+  int max_iterations = 50;
   int starts = 4;                    // deterministic starting points from a random search
 };
 
