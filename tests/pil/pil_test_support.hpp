@@ -24,6 +24,14 @@ namespace upright::test {
 inline RobotSpec seed_spec() { return load_spec(UPRIGHT_SEED_SPEC); }
 inline const char* seed_firmware() { return UPRIGHT_SEED_FIRMWARE; }
 
+// The spec with both MPU6050 noise densities scaled: PIL and MIL never share a
+// noise realisation, so sample-by-sample comparisons turn the noise down.
+inline RobotSpec with_sensor_noise(RobotSpec spec, double scale) {
+  spec.imu.gyro_noise_density_rad_s_per_sqrt_hz *= scale;
+  spec.imu.accel_noise_density_m_s2_per_sqrt_hz *= scale;
+  return spec;
+}
+
 // A constant of the rendered upright_firmware_config.hpp the ELF was built
 // with (e.g. "kSensorFaultDetectMs"), so the bounds asserted are the firmware's.
 inline long firmware_constant(const std::string& name) {

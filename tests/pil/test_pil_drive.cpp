@@ -87,6 +87,13 @@ std::vector<verify::MilSample> scenario_samples(const RobotSpec& spec, const Pil
   return out;
 }
 
+// The speed step by MIL's metrics, over PIL's lock-step windows.
+verify::MilMetrics step_metrics(const RobotSpec& spec, const std::vector<verify::MilSample>& forward,
+                                const PilRun& pil, const Scenario& sc) {
+  const double window_s = pil.trajectory[1].avr_time_s - pil.trajectory[0].avr_time_s;
+  return verify::compute_metrics(forward, window_s, sc, spec);
+}
+
 verify::MilRun mil_run(const RobotSpec& spec, const Scenario& sc, double trim_s) {
   const DesignFile design = read_design_file(UPRIGHT_SEED_DESIGN);
   verify::ReferenceLoopController controller(make_controller_design(spec, design.gains));
@@ -106,12 +113,6 @@ double turn_rate_dps(const RobotSpec& spec, const PilRun& run, double span_s) {
     ++n;
   }
   return n ? sum / n * 180 / pi : 0;
-}
-
-RobotSpec with_sensor_noise(RobotSpec spec, double scale) {
-  spec.imu.gyro_noise_density_rad_s_per_sqrt_hz *= scale;
-  spec.imu.accel_noise_density_m_s2_per_sqrt_hz *= scale;
-  return spec;
 }
 
 // The command reaches the firmware over the link: the SET_RAW_RC frame's 22
@@ -160,8 +161,7 @@ TEST(PilDrive, FollowsSetRawRcForwardAndTurnsAsCommanded) {
   expect_armed_and_balancing(spec, pil);
 
   const std::vector<verify::MilSample> forward = scenario_samples(spec, pil, sc.duration_s);
-  const double window_s = pil.trajectory[1].avr_time_s - pil.trajectory[0].avr_time_s;
-  const verify::MilMetrics p = verify::compute_metrics(forward, window_s, sc, spec);
+  const verify::MilMetrics p = step_metrics(spec, forward, pil, sc);
   const double turn = turn_rate_dps(spec, pil, 0.5 * kTurnFor_s);
   std::printf("drive: pitch %u us -> %.3f m/s: settles in %.3f s (overshoot %.1f %%); "
               "roll %u us -> %.0f deg/s: turns at %.2f deg/s\n",
@@ -181,8 +181,7 @@ TEST(PilDrive, SpeedStepFollowsMilWithQuietSensors) {
   expect_armed_and_balancing(spec, pil);
 
   const std::vector<verify::MilSample> forward = scenario_samples(spec, pil, sc.duration_s);
-  const double window_s = pil.trajectory[1].avr_time_s - pil.trajectory[0].avr_time_s;
-  const verify::MilMetrics p = verify::compute_metrics(forward, window_s, sc, spec);
+  const verify::MilMetrics p = step_metrics(spec, forward, pil, sc);
   const verify::MilRun mil = mil_run(spec, sc, kCommandAt_s - pil.released_at_s);
   const auto& req = spec.requirements;
   const Agreement a = agreement(forward, mil, req.settling_band_speed_m_s, req.sil_tilt_tolerance_rad);

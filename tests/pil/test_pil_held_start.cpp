@@ -41,12 +41,6 @@ verify::MilRun mil_run(const RobotSpec& spec, const Scenario& scenario, std::uin
   return verify::run_mil(spec, scenario, controller, o);
 }
 
-RobotSpec with_sensor_noise(RobotSpec spec, double scale) {
-  spec.imu.gyro_noise_density_rad_s_per_sqrt_hz *= scale;
-  spec.imu.accel_noise_density_m_s2_per_sqrt_hz *= scale;
-  return spec;
-}
-
 PilRun held_run(const RobotSpec& spec, double tilt_rad, double seconds) {
   PilOptions o;
   o.seconds = seconds;

@@ -251,8 +251,7 @@ bool PilBoard::Impl::drivers_enabled() const {
 // pin and the hand's own deadline count at the window's end.
 double PilBoard::Impl::let_go_s(double end_s) const {
   if (stepper_) {
-    const std::uint64_t on = stepper_->last_switch_on().cycle;
-    if (stepper_->enabled() && on != 0) return std::min(machine_.seconds(on), end_s);
+    if (stepper_->switched_on()) return std::min(machine_.seconds(stepper_->last_switch_on().cycle), end_s);
   } else if (drivers_enabled()) {
     return end_s;
   }
@@ -276,8 +275,7 @@ void PilBoard::Impl::release(double at_s) {
   record_.released_at_s = at_s;
   plant_offset_s_ = at_s;
   if (stepper_) {
-    const bool switched_on = stepper_->enabled() && stepper_->last_switch_on().cycle != 0;
-    step_offset_ = switched_on ? stepper_->last_switch_on().positions : stepper_->positions();
+    step_offset_ = stepper_->switched_on() ? stepper_->last_switch_on().positions : stepper_->positions();
   }
   truth_ = plant_.imu_kinematics();
 }

@@ -62,6 +62,8 @@ class StepperPinDecoder {
     std::array<long, 2> positions{};
   };
   const SwitchOn& last_switch_on() const { return switch_on_; }
+  // On now because the firmware switched the drivers on (not the reset state).
+  bool switched_on() const { return enabled() && switch_on_.cycle != 0; }
 
  private:
   struct Wheel {
