@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include <simavr/avr_extint.h>
 #include <simavr/avr_ioport.h>
 #include <simavr/sim_elf.h>
 
@@ -71,8 +72,20 @@ std::string AvrMachine::state_name() const {
   }
 }
 
+// simavr 1.6 polls INT0 and INT1 (PD2, PD3: a STEP and a DIR line, or the
+// encoders' A channels) on every cycle while the pin is low and its sense
+// control is the reset value (low level), whether or not EIMSK enables the
+// interrupt: a callback per instruction, about a third of PIL's wall time.
+// The firmware never enables INT0/INT1, so with the poll off the core sees
+// the same flags (one raise per falling edge). A watchdog reset turns the
+// poll back on, hence here and not once after avr_init.
+void AvrMachine::no_level_poll() {
+  for (std::uint8_t extint = 0; extint < 2; ++extint) avr_extint_set_strict_lvl_trig(avr_, extint, 0);
+}
+
 bool AvrMachine::run_to(std::uint64_t target) {
   if (avr_->cycle >= target) return running();
+  no_level_poll();
   // A sleeping core jumps to its next timer; this one bounds the jump.
   avr_cycle_timer_register(avr_, target - avr_->cycle, noop_timer, this);
   while (avr_->cycle < target && running()) {

@@ -56,6 +56,8 @@ class AvrMachine {
   }
 
  private:
+  void no_level_poll();
+
   avr_t* avr_ = nullptr;
   double clock_hz_ = 0;
   void (*hook_)(const avr_t*, void*) = nullptr;
