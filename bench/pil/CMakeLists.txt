@@ -36,6 +36,26 @@ add_custom_command(OUTPUT ${_float_elf}
   COMMENT "avr-g++: float controller bench" VERBATIM)
 add_custom_target(bench_pil_avr DEPENDS ${_fixed_elf} ${_float_elf})
 
+# The same fixed-point program with its blocks out of line, for bench_blocks.
+# The blocks' anonymous namespace is an inline one named `blocks` in a copy of the source
+# (the profiler finds functions by their demangled names).
+set(_blocks_elf ${CMAKE_CURRENT_BINARY_DIR}/fixed_blocks_bench.elf)
+set(_blocks_src ${CMAKE_CURRENT_BINARY_DIR}/controller_blocks.cpp)
+add_custom_command(OUTPUT ${_blocks_elf}
+  COMMAND sed "s/^namespace {$/inline namespace blocks {/" ${_generated}/controller.cpp > ${_blocks_src}
+  COMMAND ${UPRIGHT_avr_g___PROGRAM} ${_avr_flags} -fno-inline-functions-called-once -fno-inline-small-functions
+          -I${_generated} -DUPRIGHT_GENERATED_NAMESPACE=seed_robot
+          -o ${_blocks_elf} ${CMAKE_CURRENT_SOURCE_DIR}/fixed_bench_avr.cpp ${_blocks_src}
+  DEPENDS fixed_bench_avr.cpp bench_inputs.hpp ${_generated}/controller.cpp ${_generated}/controller.hpp
+          ${_generated}/params.hpp
+  COMMENT "avr-g++: fixed-point controller bench, blocks out of line" VERBATIM)
+add_custom_target(bench_blocks_avr DEPENDS ${_blocks_elf})
+add_executable(bench_blocks bench_blocks.cpp)
+add_dependencies(bench_blocks bench_blocks_avr)
+target_link_libraries(bench_blocks PRIVATE upright_board upright_spec)
+target_compile_definitions(bench_blocks PRIVATE
+  UPRIGHT_SEED_SPEC="${PROJECT_SOURCE_DIR}/models/${_robot}.yaml" UPRIGHT_BLOCKS_BENCH_ELF="${_blocks_elf}")
+
 # The 1 kHz loop: the same firmware and tuned design built from a copy of
 # the spec with control_rate_hz 1000 (the generator discretises the design's
 # gains at the spec's rate; the firmware derives its timer, deadlines and

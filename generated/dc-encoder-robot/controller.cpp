@@ -6,7 +6,8 @@
 // dc-encoder-robot: one function per block of the reference controller
 // (codegen/controller/src/reference_controller.cpp), in the arithmetic an
 // 8-bit AVR does cheaply: every product is built from 16 x 16 -> 32-bit
-// multiplies (mul_hi, mul16_hi), every gain's shift is by whole bytes (a
+// multiplies (mul_hi, mul16_hi, mul_ss; a gain's product as narrow as its
+// error budget allows, see product()), every gain's shift is by whole bytes (a
 // left one by at most two more doublings), nothing is wider than 32 bits and
 // the step has no division. Every range and error bound is proved by the generator (manifest.json); every
 // clamp is a declared saturation site.
@@ -210,11 +211,63 @@ asm(".pushsection .text.upright_mul_hi,\"ax\",@progbits\n"
 
 inline int32_t mul_hi(int32_t x, int32_t k) { return upright_mul_hi(x, k); }
 
-// x * k / 2^16, at most 1 below the exact value: mul_hi of x * 2^16, whose
-// zero lower half makes it x k_hi + floor(x k_lo / 2^16) exactly.
-inline int32_t mul16_hi(int16_t x, int32_t k) {
-  return upright_mul_hi((int32_t)((uint32_t)(uint16_t)x << 16), k);
-}
+// floor(x * k / 2^16) exactly, from eight MULs (two 16 x 16 products), 52
+// cycles with its RET: the bytes of x k are summed column by column from
+// byte 1 up (byte 0 has one term and no carry), in r30 (byte 1), r27:r26
+// (bytes 2-3) and r25:r24 (bytes 4-5); r31 is a zero byte. After a MULS or
+// MULSU the carry is the partial product's sign: its extension is one
+// subtracted from the byte above the product, borrowed up to byte 5. x moves
+// to r19:r18 for MULS/MULSU; the calling convention as for upright_mul_hi
+// (x in r25:r24, k in r23:r20, result in r25:r22).
+extern "C" int32_t upright_mul16_hi(int16_t x, int32_t k);
+asm(".pushsection .text.upright_mul16_hi,\"ax\",@progbits\n"
+    "upright_mul16_hi:\n\t"
+    "movw r18, r24\n\t"
+    "clr r31\n\t"
+    "mul r18, r20\n\t"  // x_lo k_b0 -> byte 1 (its byte 0 is dropped: the floor)
+    "mov r30, r1\n\t"
+    "muls r19, r23\n\t"  // x_hi k_b3 -> bytes 4-5
+    "movw r24, r0\n\t"
+    "mul r18, r22\n\t"  // x_lo k_b2 -> bytes 2-3
+    "movw r26, r0\n\t"
+    "mul r18, r21\n\t"  // x_lo k_b1 -> bytes 1-2
+    "add r30, r0\n\t"
+    "adc r26, r1\n\t"
+    "adc r27, r31\n\t"
+    "adc r24, r31\n\t"
+    "adc r25, r31\n\t"
+    "mulsu r19, r20\n\t"  // x_hi k_b0, signed -> bytes 1-2
+    "sbc r27, r31\n\t"
+    "sbc r24, r31\n\t"
+    "sbc r25, r31\n\t"
+    "add r30, r0\n\t"
+    "adc r26, r1\n\t"
+    "adc r27, r31\n\t"
+    "adc r24, r31\n\t"
+    "adc r25, r31\n\t"
+    "mulsu r19, r21\n\t"  // x_hi k_b1, signed -> bytes 2-3
+    "sbc r24, r31\n\t"
+    "sbc r25, r31\n\t"
+    "add r26, r0\n\t"
+    "adc r27, r1\n\t"
+    "adc r24, r31\n\t"
+    "adc r25, r31\n\t"
+    "mulsu r23, r18\n\t"  // k_b3 x_lo, signed -> bytes 3-4
+    "sbc r25, r31\n\t"
+    "add r27, r0\n\t"
+    "adc r24, r1\n\t"
+    "adc r25, r31\n\t"
+    "mulsu r19, r22\n\t"  // x_hi k_b2, signed -> bytes 3-4
+    "sbc r25, r31\n\t"
+    "add r27, r0\n\t"
+    "adc r24, r1\n\t"
+    "adc r25, r31\n\t"
+    "movw r22, r26\n\t"
+    "clr r1\n\t"
+    "ret\n"
+    ".popsection");
+
+inline int32_t mul16_hi(int16_t x, int32_t k) { return upright_mul16_hi(x, k); }
 #else
 inline int32_t mul_hi(int32_t x, int32_t k) {
   Halves hx, hk;
@@ -224,13 +277,35 @@ inline int32_t mul_hi(int32_t x, int32_t k) {
          (mul_su(hk.half.hi, hx.half.lo) >> 16);
 }
 
-// x * k / 2^16 from two 16 x 16 products; at most 1 below the exact value.
+// floor(x * k / 2^16) exactly, from two 16 x 16 products.
 inline int32_t mul16_hi(int16_t x, int32_t k) {
   Halves hk;
   hk.whole = k;
   return mul_ss(x, hk.half.hi) + (mul_su(x, hk.half.lo) >> 16);
 }
 #endif
+
+// floor(x / 2^16): the upper half of x, a register pair (no shift).
+UPRIGHT_ALWAYS_INLINE int16_t hi16(int32_t x) {
+  Halves h;
+  h.whole = x;
+  return h.half.hi;
+}
+
+// A gain's product in the form the generator chose for it (params.hpp's
+// k<Gain>Form): the narrowest whose error keeps every bound within the
+// spec's budgets. kWideProduct: x k / 2^32 (mul_hi, twelve MULs);
+// kHalfProduct: floor(x / 2^16) k / 2^16 (mul16_hi, eight); kNarrowProduct:
+// floor(x / 2^16) k for a 16-bit k (mul_ss, four, exact). `form` is a
+// constant: one branch remains.
+const uint8_t kWideProduct = 0;
+const uint8_t kHalfProduct = 1;
+const uint8_t kNarrowProduct = 2;
+UPRIGHT_ALWAYS_INLINE int32_t product(int32_t x, int32_t k, uint8_t form) {
+  if (form == kNarrowProduct) return mul_ss(hi16(x), (int16_t)k);
+  if (form == kHalfProduct) return mul16_hi(hi16(x), k);
+  return mul_hi(x, k);
+}
 
 // x * c for a 16-bit c where the product fits int32: x's lower half times c
 // (16 x 16 -> 32) plus its upper half times c in the upper 16 bits (16 x 16
@@ -462,10 +537,10 @@ void update_wheel_speeds(State& s, const Inputs& in) {
 int32_t speed_loop(State& s) {
   const int32_t wheel = (s.wheel_speed_left >> 1) + (s.wheel_speed_right >> 1);
 
-  const int32_t error = s.speed_command - wheel - shift(mul_hi(s.tilt_rate, kTiltRateToWheel), kTiltRateToWheelShift);
-  s.speed_integral = clamp(s.speed_integral + shift(mul_hi(error, s.gains.speed_ki), kSpeedKiShift), kTiltSetpointLimit,
+  const int32_t error = s.speed_command - wheel - shift(product(s.tilt_rate, kTiltRateToWheel, kTiltRateToWheelForm), kTiltRateToWheelShift);
+  s.speed_integral = clamp(s.speed_integral + shift(product(error, s.gains.speed_ki, kSpeedKiForm), kSpeedKiShift), kTiltSetpointLimit,
                            kSiteTiltSetpointLimit);
-  return clamp(shift(mul_hi(error, s.gains.speed_kp), kSpeedKpShift) + s.speed_integral, kTiltSetpointLimit,
+  return clamp(shift(product(error, s.gains.speed_kp, kSpeedKpForm), kSpeedKpShift) + s.speed_integral, kTiltSetpointLimit,
                kSiteTiltSetpoint);
 }
 
@@ -473,10 +548,10 @@ int32_t speed_loop(State& s) {
 // integrator clamped, then the acceleration (slew) limit.
 int32_t angle_loop(State& s, int32_t tilt_setpoint) {
   const int32_t error = s.tilt - shift(tilt_setpoint, kSetpointToTiltShift);
-  s.angle_integral = clamp(s.angle_integral + shift(mul_hi(error, s.gains.angle_ki), kAngleKiShift), kMaxWheelSpeed,
+  s.angle_integral = clamp(s.angle_integral + shift(product(error, s.gains.angle_ki, kAngleKiForm), kAngleKiShift), kMaxWheelSpeed,
                            kSiteMaxWheelSpeed);
-  const int32_t target = clamp(shift(mul_hi(error, s.gains.angle_kp), kAngleKpShift) + s.angle_integral +
-                                   shift(mul_hi(s.tilt_rate, s.gains.angle_kd), kAngleKdShift),
+  const int32_t target = clamp(shift(product(error, s.gains.angle_kp, kAngleKpForm), kAngleKpShift) + s.angle_integral +
+                                   shift(product(s.tilt_rate, s.gains.angle_kd, kAngleKdForm), kAngleKdShift),
                                kMaxWheelSpeed, kSiteWheelTarget);
   s.wheel_speed += clamp(target - s.wheel_speed, kMaxWheelStep, kSiteWheelSlew);
   return s.wheel_speed;
@@ -485,10 +560,10 @@ int32_t angle_loop(State& s, int32_t tilt_setpoint) {
 // Motor-speed PID of one wheel: speed set-point -> duty.
 int32_t motor_pid(int32_t setpoint, int32_t measured, int32_t& integral, int32_t& last_error) {
   const int32_t error = setpoint - measured;
-  integral = clamp(integral + shift(mul_hi(error, kMotorKi), kMotorKiShift), kFullDuty, kSiteFullDuty);
+  integral = clamp(integral + shift(product(error, kMotorKi, kMotorKiForm), kMotorKiShift), kFullDuty, kSiteFullDuty);
   const int32_t change = error - last_error;
   last_error = error;
-  return clamp(shift(mul_hi(error, kMotorKp), kMotorKpShift) + integral + shift(mul_hi(change, kMotorKd), kMotorKdShift),
+  return clamp(shift(product(error, kMotorKp, kMotorKpForm), kMotorKpShift) + integral + shift(product(change, kMotorKd, kMotorKdForm), kMotorKdShift),
                kFullDuty, kSiteDuty);
 }
 

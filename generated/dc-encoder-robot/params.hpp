@@ -6,8 +6,11 @@
 // dc-encoder-robot: every gain, limit and format of the fixed-point controller as a
 // named integer. A gain k with shift s multiplies a raw value x as
 // mul_hi(x, k) / 2^s (x * k / 2^(32 + s)) or mul16_hi(x, k) / 2^s
-// (x * k / 2^(16 + s)); a negative s multiplies by 2^-s. The comment gives
-// the real value and its unit. Gains marked "default" are run-time gains.
+// (x * k / 2^(16 + s)); a negative s multiplies by 2^-s. A gain with a
+// k<Gain>Form is formed as its comment says (controller.cpp's product()):
+// the half form drops x's lower half (x * k / 2^(32 + s) still), the narrow
+// one also keeps k to 16 bits (x * k / 2^(16 + s)). The comment gives the
+// real value and its unit. Gains marked "default" are run-time gains.
 #ifndef UPRIGHT_GENERATED_DC_ENCODER_ROBOT_PARAMS_HPP
 #define UPRIGHT_GENERATED_DC_ENCODER_ROBOT_PARAMS_HPP
 
@@ -51,33 +54,42 @@ static const int32_t kWheelLowpass = 134869318;  // 0.0314017102 beta per step: 
 static const int8_t kWheelLowpassShift = 0;  // 
 static const int32_t kTiltRateToWheel = 246201077;  // 1 rad/s per rad/s: gyro LSB -> count/step (mul_hi(x, k) shifted by 8)
 static const int8_t kTiltRateToWheelShift = 8;  // 
+static const uint8_t kTiltRateToWheelForm = 0;  // kWideProduct: x k / 2^32
 static const int32_t kSpeedKi = 31123395;  // default: 1.18935417e-05 rad per wheel rad/s (ki dt r): count/step -> rad (mul_hi(x, k) shifted by 0)
 static const int8_t kSpeedKiShift = 0;  // 
+static const uint8_t kSpeedKiForm = 0;  // kWideProduct: x k / 2^32
 static const int32_t kTiltSetpointLimit = 3806630;  // 0.226892803 rad (rad x 2^-24)
 static const uint8_t kSiteTiltSetpointLimit = 4;  // saturation site 4
 static const int32_t kSpeedKp = 150265786;  // default: 0.014700236 rad per wheel rad/s (kp r): count/step -> rad (mul_hi(x, k) shifted by -8)
 static const int8_t kSpeedKpShift = -8;  // 
+static const uint8_t kSpeedKpForm = 0;  // kWideProduct: x k / 2^32
 static const uint8_t kSiteTiltSetpoint = 5;  // saturation site 5
 static const int8_t kSetpointToTiltShift = 0;  // tilt set-point -> tilt format
 static const int32_t kAngleKi = 8398519;  // default: 1.19140323 rad/s per rad (ki dt): rad -> count/step (mul_hi(x, k) shifted by 0)
 static const int8_t kAngleKiShift = 0;  // 
+static const uint8_t kAngleKiForm = 0;  // kWideProduct: x k / 2^32
 static const int32_t kMaxWheelSpeed = 926218;  // 33.6363636 rad/s (count/step x 2^-16)
 static const uint8_t kSiteMaxWheelSpeed = 6;  // saturation site 6
 static const int32_t kAngleKd = 458742032;  // default: 1.86328199 rad/s per rad/s: gyro LSB -> count/step (mul_hi(x, k) shifted by 8)
 static const int8_t kAngleKdShift = 8;  // 
+static const uint8_t kAngleKdForm = 0;  // kWideProduct: x k / 2^32
 static const int32_t kAngleKp = 700625967;  // default: 99.3899049 rad/s per rad: rad -> count/step (mul_hi(x, k) shifted by 0)
 static const int8_t kAngleKpShift = 0;  // 
+static const uint8_t kAngleKpForm = 0;  // kWideProduct: x k / 2^32
 static const uint8_t kSiteWheelTarget = 7;  // saturation site 7
 static const int32_t kMaxWheelStep = 16522;  // 0.6 rad/s per step (max wheel acceleration x dt) (count/step x 2^-16)
 static const uint8_t kSiteWheelSlew = 8;  // saturation site 8
 static const int32_t kMotorKi = 229575639;  // 8.77303845e-05 duty per rad/s (ki dt): count/step -> full duty (mul_hi(x, k) shifted by 0)
 static const int8_t kMotorKiShift = 0;  // 
+static const uint8_t kMotorKiForm = 0;  // kWideProduct: x k / 2^32
 static const int32_t kFullDuty = 16777216;  // 1 duty (full duty x 2^-24)
 static const uint8_t kSiteFullDuty = 9;  // saturation site 9
-static const int32_t kMotorKd = 0;  // 0 duty per rad/s change per step (kd / dt): count/step -> full duty (mul_hi(x, k) shifted by 24)
+static const int32_t kMotorKd = 0;  // 0 duty per rad/s change per step (kd / dt): count/step -> full duty (mul_ss(hi16(x), k) shifted by 24)
 static const int8_t kMotorKdShift = 24;  // 
+static const uint8_t kMotorKdForm = 2;  // kNarrowProduct: floor(x / 2^16) k, 16-bit k
 static const int32_t kMotorKp = 424168208;  // 0.0414956252 duty per rad/s: count/step -> full duty (mul_hi(x, k) shifted by -8)
 static const int8_t kMotorKpShift = -8;  // 
+static const uint8_t kMotorKpForm = 0;  // kWideProduct: x k / 2^32
 static const uint8_t kSiteDuty = 10;  // saturation site 10
 static const uint8_t kMaxGainPercent = 140;  // run-time gains: 0 .. this percent of the default
 static const uint8_t kSaturationSites = 11;  // declared saturation sites

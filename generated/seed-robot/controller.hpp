@@ -30,10 +30,10 @@ struct Inputs {
 
 struct Outputs {
 
-  int32_t step_rate_left;       // Hz x 2^-16, range -23386.7..23386.7 Hz, error <= 0.185446 Hz; positive drives forward
+  int32_t step_rate_left;       // Hz x 2^-16, range -23386.7..23386.7 Hz, error <= 0.755086 Hz; positive drives forward
   int32_t step_rate_right;
   int32_t tilt;                 // rad x 2^-24, range -12.1581..12.1581 rad, error <= 3.11894e-06 rad
-  int32_t tilt_setpoint;        // rad x 2^-24, range -0.226893..0.226893 rad, error <= 5.32318e-07 rad
+  int32_t tilt_setpoint;        // rad x 2^-24, range -0.226893..0.226893 rad, error <= 1.02815e-05 rad
   bool motors_enabled;
 };
 
@@ -64,9 +64,9 @@ struct State {
   int32_t tilt;                 // rad x 2^-24, range -12.1581..12.1581 rad, error <= 3.11894e-06 rad
   uint8_t tilt_low;             // the tilt's next 8 bits (the filter accumulates 40 bits)
   int32_t tilt_rate;            // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 9.97894e-07 rad/s
-  int32_t speed_integral;       // rad x 2^-24, range -0.226893..0.226893 rad, error <= 8.67802e-08 rad
-  int32_t angle_integral;       // count/step x 2^-24, range -39.2699..39.2699 rad/s, error <= 4.85704e-06 rad/s
-  int32_t wheel_speed;          // count/step x 2^-24, range -39.2699..39.2699 rad/s, error <= 0.000334123 rad/s
+  int32_t speed_integral;       // rad x 2^-24, range -0.226893..0.226893 rad, error <= 1.35549e-07 rad
+  int32_t angle_integral;       // count/step x 2^-24, range -39.2699..39.2699 rad/s, error <= 1.59458e-05 rad/s
+  int32_t wheel_speed;          // count/step x 2^-24, range -39.2699..39.2699 rad/s, error <= 0.00145261 rad/s
 
   int32_t speed_command;        // count/step of wheel x 2^-24, range -0.5..0.5 m/s, error <= 4.50442e-07 m/s
   int32_t turn_command;         // count/step of wheel difference x 2^-24, range -3.14159..3.14159 rad/s, error <= 7.09505e-06 rad/s

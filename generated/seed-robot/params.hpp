@@ -6,8 +6,11 @@
 // seed-robot: every gain, limit and format of the fixed-point controller as a
 // named integer. A gain k with shift s multiplies a raw value x as
 // mul_hi(x, k) / 2^s (x * k / 2^(32 + s)) or mul16_hi(x, k) / 2^s
-// (x * k / 2^(16 + s)); a negative s multiplies by 2^-s. The comment gives
-// the real value and its unit. Gains marked "default" are run-time gains.
+// (x * k / 2^(16 + s)); a negative s multiplies by 2^-s. A gain with a
+// k<Gain>Form is formed as its comment says (controller.cpp's product()):
+// the half form drops x's lower half (x * k / 2^(32 + s) still), the narrow
+// one also keeps k to 16 bits (x * k / 2^(16 + s)). The comment gives the
+// real value and its unit. Gains marked "default" are run-time gains.
 #ifndef UPRIGHT_GENERATED_SEED_ROBOT_PARAMS_HPP
 #define UPRIGHT_GENERATED_SEED_ROBOT_PARAMS_HPP
 
@@ -43,24 +46,30 @@ static const int8_t kTurnCommandScaleShift = -8;  //
 static const int32_t kMaxTurnCommand = 113637676;  // 3.14159265 rad/s (count/step of wheel difference x 2^-24)
 static const uint8_t kSiteMaxTurnCommand = 2;  // saturation site 2
 static const uint16_t kLinkTimeoutSteps = 250;  // 0.5 s at 500 Hz
-static const int32_t kTiltRateToWheel = 596851096;  // 1 rad/s per rad/s: gyro LSB -> count/step (mul_hi(x, k) shifted by 0)
+static const int32_t kTiltRateToWheel = 9107;  // 1 rad/s per rad/s: gyro LSB -> count/step (mul_ss(hi16(x), k) shifted by 0)
 static const int8_t kTiltRateToWheelShift = 0;  // 
-static const int32_t kSpeedKi = 8282234;  // default: 7.67269235e-06 rad per wheel rad/s (ki dt r): count/step -> rad (mul_hi(x, k) shifted by 8)
+static const uint8_t kTiltRateToWheelForm = 2;  // kNarrowProduct: floor(x / 2^16) k, 16-bit k
+static const int32_t kSpeedKi = 8282234;  // default: 7.67269235e-06 rad per wheel rad/s (ki dt r): count/step -> rad (mul16_hi(hi16(x), k) shifted by 8)
 static const int8_t kSpeedKiShift = 8;  // 
+static const uint8_t kSpeedKiForm = 1;  // kHalfProduct: floor(x / 2^16) k / 2^16
 static const int32_t kTiltSetpointLimit = 3806630;  // 0.226892803 rad (rad x 2^-24)
 static const uint8_t kSiteTiltSetpointLimit = 3;  // saturation site 3
 static const int32_t kSpeedKp = 39034380;  // default: 0.00925736796 rad per wheel rad/s (kp r): count/step -> rad (mul_hi(x, k) shifted by 0)
 static const int8_t kSpeedKpShift = 0;  // 
+static const uint8_t kSpeedKpForm = 0;  // kWideProduct: x k / 2^32
 static const uint8_t kSiteTiltSetpoint = 4;  // saturation site 4
 static const int8_t kSetpointToTiltShift = 0;  // tilt set-point -> tilt format
 static const int32_t kAngleKi = 888562302;  // default: 0.81243366 rad/s per rad (ki dt): rad -> count/step (mul_hi(x, k) shifted by -2)
 static const int8_t kAngleKiShift = -2;  // 
+static const uint8_t kAngleKiForm = 0;  // kWideProduct: x k / 2^32
 static const int32_t kMaxWheelSpeed = 671088640;  // 39.2699082 rad/s (count/step x 2^-24)
 static const uint8_t kSiteMaxWheelSpeed = 5;  // saturation site 5
-static const int32_t kAngleKd = 280754234;  // default: 0.470392424 rad/s per rad/s: gyro LSB -> count/step (mul_hi(x, k) shifted by 0)
+static const int32_t kAngleKd = 280754234;  // default: 0.470392424 rad/s per rad/s: gyro LSB -> count/step (mul16_hi(hi16(x), k) shifted by 0)
 static const int8_t kAngleKdShift = 0;  // 
+static const uint8_t kAngleKdForm = 1;  // kHalfProduct: floor(x / 2^16) k / 2^16
 static const int32_t kAngleKp = 947255595;  // default: 55.4302934 rad/s per rad: rad -> count/step (mul_hi(x, k) shifted by -8)
 static const int8_t kAngleKpShift = -8;  // 
+static const uint8_t kAngleKpForm = 0;  // kWideProduct: x k / 2^32
 static const uint8_t kSiteWheelTarget = 6;  // saturation site 6
 static const int32_t kMaxWheelStep = 10253479;  // 0.6 rad/s per step (max wheel acceleration x dt) (count/step x 2^-24)
 static const uint8_t kSiteWheelSlew = 7;  // saturation site 7

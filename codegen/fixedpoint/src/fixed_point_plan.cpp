@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <map>
 
 namespace upright::fixedpoint {
 
@@ -88,7 +89,7 @@ struct Val {
 };
 
 // The two products of the template: mul_hi (x int32 x k int32 / 2^32, at
-// most 3 below exact) and mul16_hi (x int16 x k int32 / 2^16, at most 1 below).
+// most 3 below exact) and mul16_hi (x int16 x k int32 / 2^16, the exact floor).
 enum class Mul { hi32, hi16 };
 
 Val symmetric(const Format& f, double mag) {
@@ -101,8 +102,9 @@ Val symmetric(const Format& f, double mag) {
 
 class Analyser {
  public:
-  Analyser(const RobotSpec& spec, const ControllerDesign& d, int max_gain_percent)
-      : spec_(spec), d_(d), max_gain_percent(max_gain_percent) {
+  Analyser(const RobotSpec& spec, const ControllerDesign& d, int max_gain_percent,
+           const std::map<std::string, ProductForm>& forms = {})
+      : spec_(spec), d_(d), max_gain_percent(max_gain_percent), forms_(forms) {
     plan_.dc_motor = d.structure == ControllerStructure::cascade_with_motor_speed_pid;
     plan_.byte_aligned = true;
     plan_.max_gain_percent = max_gain_percent;
@@ -128,26 +130,51 @@ class Analyser {
   // out = c x through mul_hi / mul16_hi and shift(., s): k = c_raw 2^(base + s).
   // A run-time gain is settable up to max_gain_percent of c; the range and
   // the error hold over that whole range (k rounded once more when scaled).
-  Val product(const std::string& name, Mul kind, const Val& x, double c, const Format& out, const std::string& what,
-              const std::string& runtime_field = "") {
+  // A `narrowable` product of an int32 x is the template's product(x, k,
+  // k<name>Form) in the form forms_ gives it (wide by default): the half and
+  // narrow forms take floor(x / 2^16), an input lowered by less than 2^16 raw.
+  Val product(const std::string& name, Mul kind, const Val& x_in, double c, const Format& out, const std::string& what,
+              const std::string& runtime_field = "", bool narrowable = false) {
     const bool runtime = !runtime_field.empty();
     const double gmax = runtime ? max_gain_percent / 100.0 : 1.0;
-    const int base = kind == Mul::hi32 ? 32 : 16;
+    ProductForm form = ProductForm::wide;
+    if (narrowable) {
+      if (kind != Mul::hi32) throw std::logic_error(name + ": only an int32 input's product is narrowable");
+      plan_.narrowable_products.push_back(name);
+      const auto it = forms_.find(name);
+      if (it != forms_.end()) form = it->second;
+    }
+    Val x = x_in;
+    if (form != ProductForm::wide) {
+      const double dropped = 65536 * x.f.lsb();
+      x.lo -= dropped;
+      x.err += dropped;
+    }
+    // x k / 2^base: mul_hi 32, mul16_hi 16 (the half form's floor(x / 2^16)
+    // times k / 2^16 is x k / 2^32), mul_ss 16 with a 16-bit k.
+    const int base = kind == Mul::hi16 || form == ProductForm::narrow ? 16 : 32;
+    const double k_limit = form == ProductForm::narrow ? 32768.0 : two31;
     if (kind == Mul::hi16 && x.raw_mag() > 32768.5)
       throw FixedPointError(fmt::format("{}: input does not fit int16 ({:.6g} raw)", name, x.raw_mag()));
-    if (kind == Mul::hi32 && x.raw_mag() > two31 - 2)
+    if (kind == Mul::hi32 && x_in.raw_mag() > two31 - 2)
       throw FixedPointError(fmt::format("{}: input does not fit int32", name));
     const double r = c * x.f.lsb() / out.lsb();
     int s = 24;
-    if (r != 0) s = std::clamp(cheap_shift(static_cast<int>(std::floor(std::log2((two31 - 4) / (std::fabs(r) * gmax)))) - base), -24, 24);
+    if (r != 0) s = std::clamp(cheap_shift(static_cast<int>(std::floor(std::log2((k_limit - 4) / (std::fabs(r) * gmax)))) - base), -24, 24);
     const int64_t k = std::llround(std::ldexp(r, base + s));
-    if (std::fabs(static_cast<double>(k)) * gmax >= two31 - 2)
-      throw FixedPointError(fmt::format("{}: gain {} does not fit 32 bits", name, c));
+    if (std::fabs(static_cast<double>(k)) * gmax >= k_limit - 2)
+      throw FixedPointError(fmt::format("{}: gain {} does not fit {} bits", name, c, form == ProductForm::narrow ? 16 : 32));
+    // A 16-bit gain keeps at least 10 significant bits (run-time scaling in
+    // 1 % steps stays meaningful), or the narrow form is not offered.
+    if (form == ProductForm::narrow && r != 0 && std::fabs(static_cast<double>(k)) < 1024)
+      throw FixedPointError(fmt::format("{}: a 16-bit gain keeps fewer than 10 bits", name));
     const double k_si = out.lsb() / (x.f.lsb() * std::ldexp(1.0, base + s));  // real gain per unit of k
     const double quantised = static_cast<double>(k) * k_si;
     // A run-time gain is rounded twice: the default, then its scaling.
     const double gain_err = runtime ? 2.0 * k_si : std::fabs(quantised - c);
-    const double e_mul = kind == Mul::hi32 ? 3.0 : 1.0;
+    // Below the exact product of the (floored) input: mul_hi by at most 3,
+    // mul16_hi by its floor (under 1), mul_ss not at all.
+    const double e_mul = form == ProductForm::narrow ? 0.0 : kind == Mul::hi32 && form == ProductForm::wide ? 3.0 : 1.0;
     const double rnd_raw = s > 0 ? e_mul * std::ldexp(1.0, -s) + 1.0 : e_mul * std::ldexp(1.0, -s);
     const double c_max = std::fabs(c) * gmax + gain_err;
     Val v;
@@ -159,11 +186,19 @@ class Analyser {
     if (v.raw_mag() > two31 - 2)
       throw FixedPointError(fmt::format("{}: product {:.6g} does not fit int32 at 2^-{} {}", name, v.mag(), out.frac,
                                         out.unit_name));
+    const char* how = kind == Mul::hi16                 ? "mul16_hi(x, k)"
+                      : form == ProductForm::wide ? "mul_hi(x, k)"
+                      : form == ProductForm::half ? "mul16_hi(hi16(x), k)"
+                                                  : "mul_ss(hi16(x), k)";
     const std::string comment =
-        fmt::format("{:.9g} {}: {} -> {} (mul{}_hi(x, k) shifted by {})", c, what, x.f.unit_name, out.unit_name,
-                    kind == Mul::hi32 ? "" : "16", s);
+        fmt::format("{:.9g} {}: {} -> {} ({} shifted by {})", c, what, x.f.unit_name, out.unit_name, how, s);
     add_constant("k" + name, "int32_t", k, runtime ? "default: " + comment : comment);
     add_constant("k" + name + "Shift", "int8_t", s, "");
+    if (narrowable)
+      add_constant("k" + name + "Form", "uint8_t", static_cast<int>(form),
+                   form == ProductForm::wide   ? "kWideProduct: x k / 2^32"
+                   : form == ProductForm::half ? "kHalfProduct: floor(x / 2^16) k / 2^16"
+                                               : "kNarrowProduct: floor(x / 2^16) k, 16-bit k");
     if (runtime) {
       RuntimeGain g;
       g.name = name;
@@ -173,6 +208,7 @@ class Analyser {
       g.default_k = k;
       g.shift = s;
       g.si_per_k = k_si;
+      g.form = form == ProductForm::wide ? "wide" : form == ProductForm::half ? "half" : "narrow";
       plan_.runtime_gains.push_back(g);
     }
     return v;
@@ -262,6 +298,7 @@ class Analyser {
   const RobotSpec& spec_;
   const ControllerDesign& d_;
   const int max_gain_percent;  // run-time gains: settable from 0 to this percent of the default
+  const std::map<std::string, ProductForm> forms_;
   FixedPointPlan plan_;
   Format angle_, rate_, wheel_, setpoint_, duty_, step_rate_;
   Val measured_, tilt_, tilt_rate_, speed_command_, turn_command_, wheel_left_, wheel_right_;
@@ -442,7 +479,7 @@ void Analyser::control_blocks() {
   } else {
     wheel = symmetric(wheel_, w_max);  // the set-point of the last step: a common state
   }
-  const Val tilt_w = product("TiltRateToWheel", Mul::hi32, tilt_rate_, 1.0, wheel_, "rad/s per rad/s");
+  const Val tilt_w = product("TiltRateToWheel", Mul::hi32, tilt_rate_, 1.0, wheel_, "rad/s per rad/s", "", true);
   Val cmd = speed_command_;
   cmd.f = wheel_;
   cmd.lo /= r;
@@ -463,12 +500,12 @@ void Analyser::control_blocks() {
   const Val integ_new = clamp(
       "TiltSetpointLimit",
       sum("speed_integral_sum", integ,
-          product("SpeedKi", Mul::hi32, speed_error, g.speed_ki * dt * r, setpoint_, "rad per wheel rad/s (ki dt r)", "speed_ki"),
+          product("SpeedKi", Mul::hi32, speed_error, g.speed_ki * dt * r, setpoint_, "rad per wheel rad/s (ki dt r)", "speed_ki", true),
           +1),
       sp_limit, "rad");
   record("speed_integral", "speed_loop", "rad", integ_new, ErrorKind::one_step, true).is_state = true;
   const Val sp_sum =
-      sum("tilt_setpoint_sum", product("SpeedKp", Mul::hi32, speed_error, g.speed_kp * r, setpoint_, "rad per wheel rad/s (kp r)", "speed_kp"), integ_new, +1);
+      sum("tilt_setpoint_sum", product("SpeedKp", Mul::hi32, speed_error, g.speed_kp * r, setpoint_, "rad per wheel rad/s (kp r)", "speed_kp", true), integ_new, +1);
   const Val sp = clamp("TiltSetpoint", sp_sum, sp_limit, "rad", false);
   record("tilt_setpoint", "speed_loop", "rad", sp, ErrorKind::one_step, true).is_output = true;
 
@@ -489,14 +526,14 @@ void Analyser::control_blocks() {
   const Val aint_new =
       clamp("MaxWheelSpeed",
             sum("angle_integral_sum", aint,
-                product("AngleKi", Mul::hi32, tilt_error, g.angle_ki * dt, wheel_, "rad/s per rad (ki dt)", "angle_ki"), +1),
+                product("AngleKi", Mul::hi32, tilt_error, g.angle_ki * dt, wheel_, "rad/s per rad (ki dt)", "angle_ki", true), +1),
             w_max, "rad/s");
   record("angle_integral", "angle_loop", "rad/s", aint_new, ErrorKind::one_step, true).is_state = true;
   const Val target_sum = sum(
       "wheel_target_sum",
-      sum("wheel_target_pi_sum", product("AngleKp", Mul::hi32, tilt_error, g.angle_kp, wheel_, "rad/s per rad", "angle_kp"),
+      sum("wheel_target_pi_sum", product("AngleKp", Mul::hi32, tilt_error, g.angle_kp, wheel_, "rad/s per rad", "angle_kp", true),
           aint_new, +1),
-      product("AngleKd", Mul::hi32, tilt_rate_, g.angle_kd, wheel_, "rad/s per rad/s", "angle_kd"), +1);
+      product("AngleKd", Mul::hi32, tilt_rate_, g.angle_kd, wheel_, "rad/s per rad/s", "angle_kd", true), +1);
   const Val target = clamp("WheelTarget", target_sum, w_max, "rad/s", false);
   record("wheel_target", "angle_loop", "rad/s", target, ErrorKind::one_step, true);
   // Slew: median(prev - m, target, prev + m), 1-Lipschitz in each argument
@@ -554,7 +591,7 @@ void Analyser::control_blocks() {
   record("motor_error_right", "motor_pid", "rad/s", merr, ErrorKind::one_step).is_state = true;
   const Val mint = symmetric(duty_, 1.0);
   const Val mint_new = clamp(
-      "FullDuty", sum("motor_integral_sum", mint, product("MotorKi", Mul::hi32, merr, g.motor_ki * dt, duty_, "duty per rad/s (ki dt)"), +1), 1.0,
+      "FullDuty", sum("motor_integral_sum", mint, product("MotorKi", Mul::hi32, merr, g.motor_ki * dt, duty_, "duty per rad/s (ki dt)", "", true), +1), 1.0,
       "duty");
   record("motor_integral_left", "motor_pid", "1", mint_new, ErrorKind::one_step, true).is_state = true;
   record("motor_integral_right", "motor_pid", "1", mint_new, ErrorKind::one_step, true).is_state = true;
@@ -562,8 +599,8 @@ void Analyser::control_blocks() {
   const Val deriv = add(merr, last, -1);
   check_fits("motor_error_change", deriv);
   const Val duty_sum =
-      sum("duty_sum", sum("duty_pi_sum", product("MotorKp", Mul::hi32, merr, g.motor_kp, duty_, "duty per rad/s"), mint_new, +1),
-          product("MotorKd", Mul::hi32, deriv, g.motor_kd / dt, duty_, "duty per rad/s change per step (kd / dt)"), +1);
+      sum("duty_sum", sum("duty_pi_sum", product("MotorKp", Mul::hi32, merr, g.motor_kp, duty_, "duty per rad/s", "", true), mint_new, +1),
+          product("MotorKd", Mul::hi32, deriv, g.motor_kd / dt, duty_, "duty per rad/s change per step (kd / dt)", "", true), +1);
   const Val duty = clamp("Duty", duty_sum, 1.0, "duty", false);
   record("duty_left", "motor_pid", "1", duty, ErrorKind::one_step, true).is_output = true;
   record("duty_right", "motor_pid", "1", duty, ErrorKind::one_step, true).is_output = true;
@@ -619,8 +656,63 @@ FixedPointPlan Analyser::run() {
 
 }  // namespace
 
+namespace {
+
+// The largest bound / budget ratio of a plan (above 1: a budget missed).
+double worst_budget_ratio(const FixedPointPlan& plan, std::string* failure = nullptr) {
+  double worst = 0;
+  for (const Budget& b : plan.budgets) {
+    if (!(b.budget > 0)) continue;
+    if (b.bound > b.budget && failure && failure->empty())
+      *failure = fmt::format("{}: error bound {:.3g} {} exceeds the budget {:.3g} {}", b.signal, b.bound, b.si_unit,
+                             b.budget, b.si_unit);
+    worst = std::max(worst, b.bound / b.budget);
+  }
+  return worst;
+}
+
+// Narrower products where the budgets allow, greedily: each round takes the
+// one change (a product to its half or narrow form) that raises the worst
+// bound / budget ratio least, while every bound stays within its budget.
+FixedPointPlan narrowed(const RobotSpec& spec, const ControllerDesign& design, int percent, FixedPointPlan plan) {
+  std::map<std::string, ProductForm> forms;
+  for (;;) {
+    bool found = false;
+    double best_ratio = 0;
+    std::map<std::string, ProductForm> best_forms;
+    FixedPointPlan best;
+    for (const std::string& name : plan.narrowable_products) {
+      const ProductForm now = forms.count(name) ? forms[name] : ProductForm::wide;
+      for (ProductForm f : {ProductForm::half, ProductForm::narrow}) {
+        if (static_cast<int>(f) <= static_cast<int>(now)) continue;
+        std::map<std::string, ProductForm> trial = forms;
+        trial[name] = f;
+        FixedPointPlan p;
+        try {
+          p = Analyser(spec, design, percent, trial).run();
+        } catch (const std::runtime_error&) {
+          continue;
+        }
+        const double ratio = worst_budget_ratio(p);
+        if (ratio <= 1 && (!found || ratio < best_ratio)) {
+          found = true;
+          best_ratio = ratio;
+          best_forms = trial;
+          best = std::move(p);
+        }
+      }
+    }
+    if (!found) return plan;
+    forms = best_forms;
+    plan = std::move(best);
+  }
+}
+
+}  // namespace
+
 // The run-time gains get the widest settable range (at most twice the
-// defaults) whose bounds all meet the budgets.
+// defaults) whose bounds all meet the budgets; then the products are
+// narrowed as far as the budgets allow at that range.
 FixedPointPlan analyse(const RobotSpec& spec, const ControllerDesign& design) {
   std::string first_failure;
   for (int percent : {200, 175, 150, 140, 130, 120, 110, 100}) {
@@ -632,11 +724,8 @@ FixedPointPlan analyse(const RobotSpec& spec, const ControllerDesign& design) {
       continue;
     }
     std::string failure;
-    for (const Budget& b : plan.budgets)
-      if (b.budget > 0 && b.bound > b.budget && failure.empty())
-        failure = fmt::format("{}: error bound {:.3g} {} exceeds the budget {:.3g} {}", b.signal, b.bound, b.si_unit,
-                              b.budget, b.si_unit);
-    if (failure.empty()) return plan;
+    worst_budget_ratio(plan, &failure);
+    if (failure.empty()) return narrowed(spec, design, percent, std::move(plan));
     if (first_failure.empty()) first_failure = failure + fmt::format(" (gains up to {} %)", percent);
   }
   throw FixedPointError(first_failure + "; also with the gains fixed at their defaults");

@@ -120,6 +120,7 @@ data template_data(const RobotSpec& spec, const Generation& g, const GenerationI
           item.set("k", std::to_string(g.default_k));
           item.set("shift", std::to_string(g.shift));
           item.set("si_per_k", num(g.si_per_k));
+          item.set("form", g.form);
           item.set("max", num(g.default_value * plan_max(g)));
           return item;
         }));

@@ -80,7 +80,14 @@ struct RuntimeGain {
   int64_t default_k = 0;
   int shift = 0;
   double si_per_k = 0;     // the real gain one unit of k represents
+  std::string form = "wide";  // how its product is formed: wide, half or narrow (ProductForm)
 };
+
+// How the generated code forms a gain's product of an int32 value x (the
+// template's product(x, k, form)): wide x k / 2^32 (mul_hi); half
+// floor(x / 2^16) k / 2^16 (mul16_hi); narrow floor(x / 2^16) k with a
+// 16-bit k (mul_ss). The generator narrows where the budgets allow.
+enum class ProductForm { wide = 0, half = 1, narrow = 2 };
 
 struct Budget {
   std::string signal;
@@ -100,6 +107,7 @@ struct FixedPointPlan {
   std::vector<RuntimeGain> runtime_gains;
   std::vector<Budget> budgets;                 // the spec's error budgets against the bounds
   std::vector<std::string> saturation_sites;   // index = site id in the generated code
+  std::vector<std::string> narrowable_products; // products with a k<name>Form constant, in step order
 
   const Signal& signal(const std::string& name) const;  // throws std::out_of_range
   int saturation_site(const std::string& name) const;   // -1 if not declared
