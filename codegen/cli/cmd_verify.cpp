@@ -33,6 +33,7 @@ using verify::VerifiedRun;
 struct VerifyOptions {
   std::string spec_path, design_path, csv_dir;
   std::string level = "all";
+  bool stepper_pulses = false;
 };
 
 constexpr double kDeg = 180 / pi;
@@ -135,7 +136,9 @@ void run_verify(const VerifyOptions& o) {
 
   std::vector<std::string> failures;
   const auto reference = [&design] { return std::make_unique<verify::ReferenceLoopController>(design); };
-  const std::vector<VerifiedRun> mil = verify::run_scenarios(spec, reference, {}, progress("mil"));
+  verify::MilOptions mil_options;
+  mil_options.stepper_pulses = o.stepper_pulses;
+  const std::vector<VerifiedRun> mil = verify::run_scenarios(spec, reference, mil_options, progress("mil"));
   if (o.level == "pil" && !verify_pil_level(o.spec_path, spec, design, mil)) failures.push_back("PIL bit-exactness");
   if (o.level != "sil" && o.level != "pil") {
     std::cout << verify::requirements_table(mil, spec, "MIL");
@@ -145,7 +148,7 @@ void run_verify(const VerifyOptions& o) {
   if (sil) {
     if (!sil_open_loop(spec, design, mil)) failures.push_back("SIL open-loop error bounds");
     const std::vector<VerifiedRun> sil_runs =
-        verify::run_scenarios(spec, verify::sil_controller_factory(spec, design), {}, progress("sil"));
+        verify::run_scenarios(spec, verify::sil_controller_factory(spec, design), mil_options, progress("sil"));
     std::cout << verify::requirements_table(sil_runs, spec, "SIL");
     write_csvs(o.csv_dir, "sil", sil_runs);
     if (!verify::all_passed(sil_runs)) failures.push_back("SIL requirements");
@@ -168,6 +171,9 @@ void add_verify_command(CLI::App& app) {
   cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
   cmd->add_option("--level", o->level, "mil, sil, pil or all (default all; pil: the generated code on simavr, bit for bit)")->check(CLI::IsMember({"mil", "sil", "pil", "all"}));
   cmd->add_option("--design", o->design_path, "design file (default generated/<robot>/design.yaml)");
+  cmd->add_flag("--stepper-pulses", o->stepper_pulses,
+                "stepper robots: drive the plant with the firmware's step pulses, counted every 1 ms as the PIL "
+                "board does, instead of the rotor field's linear sweep (MIL and SIL)");
   cmd->add_option("--csv-dir", o->csv_dir, "write one CSV per run (one row per control instant) into this folder");
   cmd->callback([o] { run_verify(*o); });
 }

@@ -4,6 +4,7 @@
 # generated controllers.
 add_library(upright_verify
   src/mil.cpp
+  src/step_pulses.cpp
   src/verify.cpp
   src/sil_closed_loop.cpp
   src/pil_vectors.cpp)

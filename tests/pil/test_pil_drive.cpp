@@ -5,12 +5,17 @@
 // metrics: upright::verify::compute_metrics) and the turn rate is the one
 // commanded. With quiet sensors (as in test_pil_held_start.cpp: the noise
 // realisations of PIL and MIL differ) the step settles as MIL's does, and
-// its ground speed and tilt follow MIL's once aligned by the link's latency:
-// within 0.26 deg and 0.04-0.06 m/s measured, NOT YET the spec's 0.2 deg. The
-// gap is in the first 150 ms, where PIL's single step pulses ring the
-// rotor's 30 Hz mode that MIL's linear sweep of the rotor field leaves
-// quiet (0.33 deg with a 0.25 ms lock-step, whose overshoot matches MIL's
-// to 0.3 %). The gains are the committed design's.
+// its ground speed and tilt follow MIL's once aligned by the link's latency,
+// within the spec's SIL tolerance (0.2 deg).
+//
+// MIL drives the stepper as the firmware and the PIL board do
+// (MilOptions::stepper_pulses): the firmware's timer turns each step rate
+// into pulses, counted in the board's 1 ms lock-step windows. Measured with
+// the committed design: tilt within 0.069 deg, ground speed within 0.028 m/s,
+// settling 1.700 s against PIL's 1.706 s. With MIL's linear sweep of the
+// rotor field instead, 0.40 deg and 0.062 m/s, all of it in the first 150 ms:
+// the pulses, counted per 1 ms window, ring the rotor's 30 Hz mode, which the
+// sweep leaves quiet (docs/FINDINGS.md). The gains are the committed design's.
 #include <algorithm>
 #include <cstdio>
 
@@ -99,6 +104,8 @@ verify::MilRun mil_run(const RobotSpec& spec, const Scenario& sc, double trim_s)
   verify::ReferenceLoopController controller(make_controller_design(spec, design.gains));
   verify::MilOptions o;
   o.trim_s = trim_s;
+  o.stepper_pulses = true;  // the firmware's pulses in the board's windows (above)
+  o.pulse_lockstep_s = PilOptions().lockstep_period_s;
   return verify::run_mil(spec, sc, controller, o);
 }
 
@@ -195,14 +202,14 @@ TEST(PilDrive, SpeedStepFollowsMilWithQuietSensors) {
   EXPECT_FALSE(mil.metrics.fell);
   EXPECT_LT(p.settling_time_s, req.settling_time_s);
   // Settling is the last crossing of a 0.05 m/s band: with the two ground
-  // speeds a few hundredths apart the crossing moves by tenths (1.41 vs 1.36 s
-  // and 1.76 vs 1.45 s measured with two designs). A bound that catches a
-  // regression, not a tolerance.
-  EXPECT_NEAR(p.settling_time_s, mil.metrics.settling_time_s, 0.5);
-  EXPECT_NEAR(p.overshoot_fraction, mil.metrics.overshoot_fraction, 0.1);
-  // Bounds that hold what is measured, so that a regression shows (above).
-  EXPECT_LT(a.speed_gap_m_s, 0.08);
-  EXPECT_LT(a.tilt_gap_rad, 0.4 * pi / 180);
+  // speeds a few hundredths apart the crossing can move by tenths (it did,
+  // 1.76 vs 1.45 s, against MIL's linear sweep). Measured 1.706 vs 1.700 s and
+  // 37.6 vs 37.1 % overshoot: bounds that catch a regression, not tolerances.
+  EXPECT_NEAR(p.settling_time_s, mil.metrics.settling_time_s, 0.25);
+  EXPECT_NEAR(p.overshoot_fraction, mil.metrics.overshoot_fraction, 0.05);
+  // The tolerance for the tilt; for the speed, what is measured (0.028 m/s) with room.
+  EXPECT_LT(a.speed_gap_m_s, 0.045);
+  EXPECT_LE(a.tilt_gap_rad, req.sil_tilt_tolerance_rad);
 }
 
 }  // namespace

@@ -14,6 +14,11 @@
 // sample by sample against the tolerance with the noise turned down to 5 %
 // (enough for the frozen-sample check not to trip), and with the spec's noise
 // against the envelope of MIL runs over several noise seeds.
+//
+// MIL drives the stepper as the firmware and the PIL board do
+// (MilOptions::stepper_pulses: the firmware's pulse train, counted in the
+// board's 1 ms lock-step windows). With quiet sensors PIL follows it within
+// 0.119 deg (0.144 deg against MIL's linear sweep of the rotor field).
 #include <algorithm>
 #include <cstdio>
 #include <utility>
@@ -38,6 +43,8 @@ verify::MilRun mil_run(const RobotSpec& spec, const Scenario& scenario, std::uin
   verify::MilOptions o;
   o.stop_when_fallen = false;
   o.sensor_seed = sensor_seed;
+  o.stepper_pulses = true;  // the firmware's pulses in the board's windows (above)
+  o.pulse_lockstep_s = PilOptions().lockstep_period_s;
   return verify::run_mil(spec, scenario, controller, o);
 }
 
@@ -147,8 +154,9 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
               kEnvelopeSeeds, outside * 180 / pi, spec.requirements.sil_tilt_tolerance_rad * 180 / pi,
               pointwise * 180 / pi, pointwise_at);
   for (const verify::MilRun& m : mil) EXPECT_FALSE(m.metrics.fell);
-  // NOT the spec's tolerance: this PIL realisation (sensor seed 1) lies 0.45
-  // deg outside the envelope (0.41 deg outside 32 seeds' envelope), PIL seeds
+  // NOT the spec's tolerance: this PIL realisation (sensor seed 1) lies 0.43
+  // deg outside the envelope (0.46 against MIL's linear sweep; 0.41 deg
+  // outside 32 seeds' envelope with an earlier design), PIL seeds
   // 2-5 within 0.18 deg; the single-sample filter seed at arming spreads the
   // start by about 0.13 deg RMS. The chain itself is held to the tolerance by
   // FollowsMilSampleBySampleWithQuietSensors; this bound catches a regression.
@@ -156,7 +164,8 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
 }
 
 // Sample by sample, with quiet sensors: what is left is the chain itself
-// (fixed point, sensor timing on the bus, step pulses, the 1 ms lock-step).
+// (fixed point, sensor timing on the bus, the phase of the board's lock-step
+// windows against the control ticks; the pulses are in both).
 TEST(PilHeldStart, FollowsMilSampleBySampleWithQuietSensors) {
   const RobotSpec spec = with_sensor_noise(seed_spec(), 0.05);
   const Scenario& scenario = tilt_scenario(spec);

@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 
 #include "upright/actuator_laws.hpp"
 #include "upright/loop_model.hpp"
 #include "upright/mpu6050.hpp"
+#include "upright/step_pulses.hpp"
 
 namespace upright::verify {
 
@@ -34,6 +36,53 @@ PlantInputs actuator_inputs(const ControllerOutputs& u) {
   p.duty = {u.duty_left, u.duty_right};
   return p;
 }
+
+// Moves the plant and the sensor over one control interval of MIL's clock,
+// the actuators holding the output applied over it: at the commanded rates in
+// one plant step, or (MilOptions::stepper_pulses) at the counted pulses of the
+// firmware's timer, in lock-step windows.
+class Actuation {
+ public:
+  Actuation(const RobotSpec& spec, const MilOptions& options, Plant& plant, Mpu6050& imu, double plant_offset_s,
+            double sensor_offset_s)
+      : plant_(plant), imu_(imu), plant_offset_s_(plant_offset_s), sensor_offset_s_(sensor_offset_s) {
+    if (!options.stepper_pulses || !is_stepper(spec)) return;
+    const StepTimer timer = StepTimer::from_spec(spec);
+    pulses_.emplace(std::array<StepPulseTrain, 2>{StepPulseTrain(timer, plant.commanded_microsteps(0)),
+                                                  StepPulseTrain(timer, plant.commanded_microsteps(1))});
+    windows_ = std::max(1L, static_cast<long>(std::ceil(spec.mcu.control_period_s() / options.pulse_lockstep_s - 1e-9)));
+  }
+
+  void advance(double from_s, double to_s, const ControllerOutputs& applied, double push_N_s) {
+    PlantInputs inputs = actuator_inputs(applied);
+    if (!pulses_) {
+      if (push_N_s != 0) plant_.push_next_interval(push_N_s);
+      step(to_s, inputs);
+      return;
+    }
+    auto& trains = *pulses_;
+    for (int w = 0; w < 2; ++w) trains[w].command(from_s, inputs.step_rate_hz[w]);
+    for (long j = 1; j <= windows_; ++j) {
+      // Window ends as fractions of the interval, so they land on its end exactly.
+      const double t = j == windows_ ? to_s : from_s + (to_s - from_s) * static_cast<double>(j) / windows_;
+      inputs.microstep_target = std::array<long, 2>{trains[0].position_at(t), trains[1].position_at(t)};
+      if (push_N_s != 0) plant_.push_next_interval(push_N_s / windows_);
+      step(t, inputs);
+    }
+  }
+
+ private:
+  void step(double t, const PlantInputs& inputs) {
+    plant_.step_to(t - plant_offset_s_, inputs);
+    imu_.advance_to(sensor_offset_s_ + t, plant_.imu_kinematics());
+  }
+
+  Plant& plant_;
+  Mpu6050& imu_;
+  double plant_offset_s_, sensor_offset_s_;
+  std::optional<std::array<StepPulseTrain, 2>> pulses_;
+  long windows_ = 1;
+};
 
 // The electromagnetic torque on each wheel and what the motor could give at that speed.
 void record_torques(const Plant& plant, const RobotSpec& spec, const ControllerOutputs& applied, MilSample& s) {
@@ -126,6 +175,7 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
   // over [0, T) the plant rests and its clock starts at T.
   const bool held_first_period = !scenario.starts_balanced();
   const double plant_offset_s = held_first_period ? T : 0;
+  Actuation actuation(spec, options, plant, imu, plant_offset_s, sensor_offset_s);
   run.samples.reserve(steps);
   for (long i = 0; i < trim_steps + steps; ++i) {
     const long k = i - trim_steps;  // the scenario's own step count: 0 at its start
@@ -139,14 +189,12 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
     }
     s.outputs = controller.step(s.inputs);
 
-    if (push_step >= 0 && k >= push_step && k < push_step + push_steps)
-      plant.push_next_interval(scenario.push_N_s / push_steps);
+    const bool pushing = push_step >= 0 && k >= push_step && k < push_step + push_steps;
     // Instants as i * T, never accumulated, so they do not drift.
     if (held_first_period && i == 0) {
       imu.advance_to(sensor_offset_s + T, held);
     } else {
-      plant.step_to((i + 1) * T - plant_offset_s, actuator_inputs(applied));
-      imu.advance_to(sensor_offset_s + (i + 1) * T, plant.imu_kinematics());
+      actuation.advance(i * T, (i + 1) * T, applied, pushing ? scenario.push_N_s / push_steps : 0.0);
     }
     applied = s.outputs;
     if (k >= 0) run.samples.push_back(s);

@@ -11,6 +11,8 @@
 //          and the mean raw gyro_y is the controller's gyro bias
 //   speed_step: a drive command frame at t = 0 and every 100 ms (EZ-GUI)
 //   push: its impulse spread evenly over kPushDuration_s of control intervals
+//   stepper: the rotor field sweeps at the commanded rate, or
+//          (stepper_pulses) follows the firmware's counted STEP pulses
 #pragma once
 
 #include <array>
@@ -54,6 +56,16 @@ struct MilOptions {
   // accelerometer's bias before the push or the speed step. Not recorded.
   double trim_s = kTrimDuration_s;  // codegen/tuner's loop model assumes the same
   bool stop_when_fallen = true;
+  // Stepper: drive the plant with the firmware's STEP pulses, as the PIL board
+  // does (upright/step_pulses.hpp): the rates go to an emulation of the
+  // firmware's pulse timer at each control tick, and the plant is stepped
+  // every pulse_lockstep_s (a whole number of steps per control period) to
+  // the pulses counted by then, the rotor field moving linearly from count to
+  // count within each (as PilOptions::lockstep_period_s). The sensor sees the
+  // plant at each of those instants. false: the field sweeps linearly at the
+  // commanded rate over each control interval (the fractional position).
+  bool stepper_pulses = false;
+  double pulse_lockstep_s = 1e-3;
   PlantOptions plant;
 };
 
@@ -65,7 +77,7 @@ struct MilSample {
   double ground_speed_m_s = 0;                    // r (mean wheel rate + tilt rate)
   double speed_command_m_s = 0;                   // what the link has asked for so far
   std::array<double, 2> wheel_rad{}, wheel_rate_rad_s{};
-  std::array<double, 2> commanded_microsteps{};   // stepper: the driver's (fractional) position
+  std::array<double, 2> commanded_microsteps{};   // stepper: the driver's position (fractional unless pulsed)
   std::array<double, 2> actual_microsteps{};      // stepper: the rotor
   std::array<double, 2> step_rate_hz{};           // applied over [t_k, t_{k+1})
   std::array<double, 2> duty{};                   // dc_motor, applied over [t_k, t_{k+1})

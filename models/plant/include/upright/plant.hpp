@@ -73,7 +73,9 @@ struct PlantInputs {
   // the commanded rotor angle move linearly over the interval.
   std::array<double, 2> step_rate_hz{};
   // Stepper, instead of the rate: the microstep position reached at the end
-  // of the interval (counted step pulses, as the PIL board sees them).
+  // of the interval (counted step pulses, as the PIL board sees them, and MIL
+  // with verify::MilOptions::stepper_pulses); the field moves linearly from
+  // count to count over the interval.
   std::optional<std::array<long, 2>> microstep_target;
   // DC gear motor: PWM duty per wheel in [-1, 1] (sign = direction).
   std::array<double, 2> duty{};
