@@ -172,8 +172,8 @@ void add_verify_command(CLI::App& app) {
   cmd->add_option("--level", o->level, "mil, sil, pil or all (default all; pil: the generated code on simavr, bit for bit)")->check(CLI::IsMember({"mil", "sil", "pil", "all"}));
   cmd->add_option("--design", o->design_path, "design file (default generated/<robot>/design.yaml)");
   cmd->add_flag("--stepper-pulses", o->stepper_pulses,
-                "stepper robots: drive the plant with the firmware's step pulses, counted every 1 ms as the PIL "
-                "board does, instead of the rotor field's linear sweep (MIL and SIL)");
+                "stepper robots: drive the plant with the firmware's step pulses, stepped at each pulse as the PIL "
+                "board does (the field held between pulses), instead of the rotor field's linear sweep (MIL and SIL)");
   cmd->add_option("--csv-dir", o->csv_dir, "write one CSV per run (one row per control instant) into this folder");
   cmd->callback([o] { run_verify(*o); });
 }

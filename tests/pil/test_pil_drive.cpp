@@ -8,14 +8,17 @@
 // its ground speed and tilt follow MIL's once aligned by the link's latency,
 // within the spec's SIL tolerance (0.2 deg).
 //
-// MIL drives the stepper as the firmware and the PIL board do
-// (MilOptions::stepper_pulses): the firmware's timer turns each step rate
-// into pulses, counted in the board's 1 ms lock-step windows. Measured with
-// the committed design: tilt within 0.069 deg, ground speed within 0.028 m/s,
-// settling 1.700 s against PIL's 1.706 s. With MIL's linear sweep of the
-// rotor field instead, 0.40 deg and 0.062 m/s, all of it in the first 150 ms:
-// the pulses, counted per 1 ms window, ring the rotor's 30 Hz mode, which the
-// sweep leaves quiet (docs/FINDINGS.md). The gains are the committed design's.
+// The board steps the plant at each STEP rising edge, the rotor field held at
+// the count between edges (the A4988's staircase), and MIL sweeps the field
+// linearly at the commanded rate (its default). Measured with the committed
+// design: tilt within 0.139 deg, ground speed within 0.028 m/s, settling
+// 1.568 s against MIL's 1.446 s, overshoot 35.5 against 34.3 %. Against
+// MIL's pulse-level drive (MilOptions::stepper_pulses, the same staircase
+// from an emulation of the firmware's timer) 0.175 deg and 0.052 m/s: that
+// emulation's timing parts from the firmware's by more than the sweep does
+// (docs/FINDINGS.md). When the board counted pulses per 1 ms window it rang
+// the rotor's 30 Hz mode: 0.40 deg from the sweep. The gains are the
+// committed design's.
 #include <algorithm>
 #include <cstdio>
 
@@ -104,8 +107,6 @@ verify::MilRun mil_run(const RobotSpec& spec, const Scenario& sc, double trim_s)
   verify::ReferenceLoopController controller(make_controller_design(spec, design.gains));
   verify::MilOptions o;
   o.trim_s = trim_s;
-  o.stepper_pulses = true;  // the firmware's pulses in the board's windows (above)
-  o.pulse_lockstep_s = PilOptions().lockstep_period_s;
   return verify::run_mil(spec, sc, controller, o);
 }
 
@@ -202,9 +203,10 @@ TEST(PilDrive, SpeedStepFollowsMilWithQuietSensors) {
   EXPECT_FALSE(mil.metrics.fell);
   EXPECT_LT(p.settling_time_s, req.settling_time_s);
   // Settling is the last crossing of a 0.05 m/s band: with the two ground
-  // speeds a few hundredths apart the crossing can move by tenths (it did,
-  // 1.76 vs 1.45 s, against MIL's linear sweep). Measured 1.706 vs 1.700 s and
-  // 37.6 vs 37.1 % overshoot: bounds that catch a regression, not tolerances.
+  // speeds a few hundredths apart the crossing can move by tenths (1.76 vs
+  // 1.45 s when the board counted pulses per 1 ms window). Measured 1.568 vs
+  // 1.446 s and 35.5 vs 34.3 % overshoot: bounds that catch a regression,
+  // not tolerances.
   EXPECT_NEAR(p.settling_time_s, mil.metrics.settling_time_s, 0.25);
   EXPECT_NEAR(p.overshoot_fraction, mil.metrics.overshoot_fraction, 0.05);
   // The tolerance for the tilt; for the speed, what is measured (0.028 m/s) with room.

@@ -15,10 +15,12 @@
 // (enough for the frozen-sample check not to trip), and with the spec's noise
 // against the envelope of MIL runs over several noise seeds.
 //
-// MIL drives the stepper as the firmware and the PIL board do
-// (MilOptions::stepper_pulses: the firmware's pulse train, counted in the
-// board's 1 ms lock-step windows). With quiet sensors PIL follows it within
-// 0.119 deg (0.144 deg against MIL's linear sweep of the rotor field).
+// The board steps the plant at each STEP rising edge with the rotor field
+// held at the count between edges (the A4988's staircase); MIL sweeps the
+// field linearly (its default). With quiet sensors PIL follows it within
+// 0.131 deg (0.105 deg against MIL's pulse-level drive, stepper_pulses; the
+// 1 ms-window board was 0.144 deg from the sweep), and the spec's noise
+// leaves PIL at most 0.36 deg outside the envelope of MIL's noise seeds.
 #include <algorithm>
 #include <cstdio>
 #include <utility>
@@ -43,8 +45,6 @@ verify::MilRun mil_run(const RobotSpec& spec, const Scenario& scenario, std::uin
   verify::MilOptions o;
   o.stop_when_fallen = false;
   o.sensor_seed = sensor_seed;
-  o.stepper_pulses = true;  // the firmware's pulses in the board's windows (above)
-  o.pulse_lockstep_s = PilOptions().lockstep_period_s;
   return verify::run_mil(spec, scenario, controller, o);
 }
 
@@ -154,9 +154,9 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
               kEnvelopeSeeds, outside * 180 / pi, spec.requirements.sil_tilt_tolerance_rad * 180 / pi,
               pointwise * 180 / pi, pointwise_at);
   for (const verify::MilRun& m : mil) EXPECT_FALSE(m.metrics.fell);
-  // NOT the spec's tolerance: this PIL realisation (sensor seed 1) lies 0.43
-  // deg outside the envelope (0.46 against MIL's linear sweep; 0.41 deg
-  // outside 32 seeds' envelope with an earlier design), PIL seeds
+  // NOT the spec's tolerance: this PIL realisation (sensor seed 1) lies 0.36
+  // deg outside the envelope (0.43 when the board counted pulses per 1 ms
+  // window; 0.41 deg outside 32 seeds' envelope with an earlier design), PIL seeds
   // 2-5 within 0.18 deg; the single-sample filter seed at arming spreads the
   // start by about 0.13 deg RMS. The chain itself is held to the tolerance by
   // FollowsMilSampleBySampleWithQuietSensors; this bound catches a regression.

@@ -76,6 +76,32 @@ TEST(StepperBench, CommandedPositionFollowsStepCounts) {
   EXPECT_EQ(plant.commanded_microsteps(0), 10);
 }
 
+// The staircase (PlantInputs::microstep_hold): the field is at the held count
+// from the interval's start, where the sweep to a target only reaches it at
+// the end; a STEP edge on an interval's end (jump_microsteps_to) moves it at once.
+TEST(StepperCommand, HeldCountJumpsAtTheIntervalStart) {
+  const RobotSpec spec = test::seed_spec();
+  PlantOptions options;
+  options.mount = Mount::stand;
+  Plant held(spec, options), swept(spec, options);
+  PlantInputs hold, target;
+  hold.microstep_hold = std::array<long, 2>{1, -1};
+  target.microstep_target = hold.microstep_hold;
+  held.step_to(2e-3, hold);
+  swept.step_to(2e-3, target);
+  EXPECT_EQ(held.commanded_microsteps(0), 1);
+  EXPECT_EQ(held.commanded_microsteps(1), -1);
+  // One microstep ahead of the rotor from the start: the torque has pulled
+  // the held rotor forward, the swept one only half as far or less.
+  EXPECT_GT(held.wheel_angle_rad(0), 1.8 * swept.wheel_angle_rad(0));
+  EXPECT_GT(swept.wheel_angle_rad(0), 0);
+  EXPECT_LT(held.wheel_angle_rad(1), 0);
+  held.jump_microsteps_to({2, -2});
+  EXPECT_EQ(held.commanded_microsteps(0), 2);
+  EXPECT_DOUBLE_EQ(held.commanded_angle_rad(1), -2 * held.microstep_angle_rad());
+  EXPECT_LT(held.motor_torque_N_m(1), 0);
+}
+
 // On the floor, a rotor let go half a microstep off its command rings in the
 // ~30-40 Hz, zeta ~0.01 stepper modes. The default fixed-step integrator must
 // follow that ringing as a tight error-controlled reference does.

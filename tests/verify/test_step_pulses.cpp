@@ -127,12 +127,13 @@ TEST(StepPulses, MilDrivesThePlantInWholePulsesOnePeriodLate) {
   EXPECT_EQ(run.samples[29].inputs.wheel_counts_left, static_cast<int32_t>(run.samples[29].commanded_microsteps[0]));
 }
 
-// The committed design's speed step with the firmware's pulses: the same
-// robot as with the linear sweep, bar the ringing the pulses add (PIL's
-// comparison is tests/pil/test_pil_drive.cpp). Measured with the committed
-// design: peak tilt 6.29 deg against 5.91, settling 1.66 s against 1.40 s
-// (the last crossing of the speed band, late with the ringing); bounds
-// that catch a regression, not tolerances.
+// The committed design's speed step with the firmware's pulses (the plant
+// stepped at each, the field held between): the same robot as with the
+// linear sweep, bar what the pulse timing adds (PIL's comparison is
+// tests/pil/test_pil_drive.cpp). Measured with the committed design: peak
+// tilt 6.18 deg against 5.91, settling 1.56 s against 1.40 s (the last
+// crossing of the speed band); bounds that catch a regression, not
+// tolerances.
 TEST(StepPulses, SpeedStepAsWithTheLinearSweep) {
   const auto r = test::seed_robot();
   const Scenario& sc = test::scenario(r.spec, "speed_step");

@@ -39,8 +39,10 @@ PlantInputs actuator_inputs(const ControllerOutputs& u) {
 
 // Moves the plant and the sensor over one control interval of MIL's clock,
 // the actuators holding the output applied over it: at the commanded rates in
-// one plant step, or (MilOptions::stepper_pulses) at the counted pulses of the
-// firmware's timer, in lock-step windows.
+// one plant step, or (MilOptions::stepper_pulses) at the pulses of the
+// firmware's timer, the plant stepped pulse to pulse with the field held at
+// the count between them, and at the end of each lock-step window, where the
+// sensor sees it (as the PIL board does).
 class Actuation {
  public:
   Actuation(const RobotSpec& spec, const MilOptions& options, Plant& plant, Mpu6050& imu, double plant_offset_s,
@@ -57,25 +59,42 @@ class Actuation {
     PlantInputs inputs = actuator_inputs(applied);
     if (!pulses_) {
       if (push_N_s != 0) plant_.push_next_interval(push_N_s);
-      step(to_s, inputs);
+      plant_.step_to(to_s - plant_offset_s_, inputs);
+      sense(to_s);
       return;
     }
     auto& trains = *pulses_;
     for (int w = 0; w < 2; ++w) trains[w].command(from_s, inputs.step_rate_hz[w]);
+    std::array<long, 2> counts{trains[0].position_at(from_s), trains[1].position_at(from_s)};
+    double t = from_s;
+    // The push is spread over the interval, in proportion to each plant step.
+    auto hold_to = [&](double until_s) {
+      if (!(until_s > t)) return;
+      if (push_N_s != 0) plant_.push_next_interval(push_N_s * (until_s - t) / (to_s - from_s));
+      PlantInputs held;
+      held.microstep_hold = counts;
+      plant_.step_to(until_s - plant_offset_s_, held);
+      t = until_s;
+    };
     for (long j = 1; j <= windows_; ++j) {
       // Window ends as fractions of the interval, so they land on its end exactly.
-      const double t = j == windows_ ? to_s : from_s + (to_s - from_s) * static_cast<double>(j) / windows_;
-      inputs.microstep_target = std::array<long, 2>{trains[0].position_at(t), trains[1].position_at(t)};
-      if (push_N_s != 0) plant_.push_next_interval(push_N_s / windows_);
-      step(t, inputs);
+      const double window_end = j == windows_ ? to_s : from_s + (to_s - from_s) * static_cast<double>(j) / windows_;
+      for (;;) {
+        const double pulse = std::min(trains[0].next_pulse_s(), trains[1].next_pulse_s());
+        if (pulse > window_end) break;
+        hold_to(pulse);
+        counts = {trains[0].position_at(pulse), trains[1].position_at(pulse)};
+      }
+      hold_to(window_end);
+      // A pulse on the window's end moves the count the controller reads there.
+      if (counts[0] != plant_.commanded_microsteps(0) || counts[1] != plant_.commanded_microsteps(1))
+        plant_.jump_microsteps_to(counts);
+      sense(window_end);
     }
   }
 
  private:
-  void step(double t, const PlantInputs& inputs) {
-    plant_.step_to(t - plant_offset_s_, inputs);
-    imu_.advance_to(sensor_offset_s_ + t, plant_.imu_kinematics());
-  }
+  void sense(double t) { imu_.advance_to(sensor_offset_s_ + t, plant_.imu_kinematics()); }
 
   Plant& plant_;
   Mpu6050& imu_;

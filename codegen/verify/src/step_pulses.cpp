@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 namespace upright::verify {
 
@@ -57,6 +58,11 @@ long StepPulseTrain::position_at(double time_s) {
     next_pulse_tick_ += pulses * period_ticks_;
   }
   return position_;
+}
+
+double StepPulseTrain::next_pulse_s() const {
+  if (!running_) return std::numeric_limits<double>::infinity();
+  return static_cast<double>(next_pulse_tick_) / timer_.tick_hz;
 }
 
 }  // namespace upright::verify

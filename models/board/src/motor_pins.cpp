@@ -33,6 +33,7 @@ StepperPinDecoder::StepperPinDecoder(AvrMachine& machine, const StepperPins& pin
     machine_.on_pin(pins_.dir[i], on_dir, &wheels_[i]);
   }
   if (pins_.enable.connected()) machine_.on_pin(pins_.enable, on_enable, this);
+  edges_.reserve(64);  // 16 kHz on both wheels: 32 edges a millisecond
 }
 
 std::array<long, 2> StepperPinDecoder::positions() const {
@@ -57,6 +58,7 @@ void StepperPinDecoder::on_step(avr_irq_t*, std::uint32_t value, void* param) {
     if (!had_edge) counter.first_edge_cycle = now;
     counter.last_edge_cycle = now;
     ++counter.rising_edges;
+    self.edges_.push_back({now, self.positions()});
   }
   wheel.step_level = level;
   wheel.step_changed = now;

@@ -1,5 +1,7 @@
 // The lock-step loop: run the AVR for one window, hand what its pins did to
-// the plant, step the plant to the end of the window, feed the sensor.
+// the plant, step the plant to the end of the window, feed the sensor. A
+// stepper plant is also stepped at each STEP rising edge in the window, its
+// field held at the count between edges (the A4988's staircase).
 #include "upright/pil_board.hpp"
 
 #include <algorithm>
@@ -65,6 +67,8 @@ class PilBoard::Impl {
   double plant_offset_s_ = 0;
   std::array<long, 2> step_offset_{};
   std::array<double, 2> last_duty_{};  // DC: what the bridge gave over the last window
+  std::array<long, 2> field_counts_{}; // stepper: the drivers' counts after the last edge handed on
+  double pending_push_N_s_ = 0;        // spread over the next window the plant runs
   ImuKinematics held_truth_;
 
   std::uint64_t window_cycles_ = 0;
@@ -80,6 +84,9 @@ class PilBoard::Impl {
   void set_battery(double volts);
   void apply_events(double window_start_s, double window_end_s);
   void run_window();
+  StepResult step_plant(double end_s);
+  StepResult step_stepper_plant(double end_s);
+  void push_over(double from_s, double to_s, double window_s);
   double let_go_s(double end_s) const;
   void hold_window(double end_s);
   void release(double at_s);
@@ -193,7 +200,7 @@ void PilBoard::Impl::apply_events(double window_start_s, double window_end_s) {
   while (next_battery_ < options_.battery.size() && options_.battery[next_battery_].at_s < window_end_s)
     set_battery(options_.battery[next_battery_++].voltage_V);
   if (options_.push_N_s != 0 && options_.push_at_s >= window_start_s && options_.push_at_s < window_end_s)
-    plant_.push_next_interval(options_.push_N_s);
+    pending_push_N_s_ += options_.push_N_s;
 }
 
 void PilBoard::Impl::run_window() {
@@ -217,14 +224,7 @@ void PilBoard::Impl::run_window() {
     }
     release(let_go);
   }
-  PlantInputs inputs;
-  if (stepper_) {
-    std::array<long, 2> target = stepper_->positions();
-    for (int w = 0; w < 2; ++w) target[w] -= step_offset_[w];
-    inputs.microstep_target = target;
-  }
-  if (dc_) inputs.duty = last_duty_ = dc_->take_duty();
-  const StepResult step = plant_.step_to(end_s - plant_offset_s_, inputs);
+  const StepResult step = step_plant(end_s);
   truth_ = plant_.imu_kinematics();
   twi_->advance_to(end_s, truth_);
   if (dc_)
@@ -239,6 +239,50 @@ void PilBoard::Impl::run_window() {
       record_.stop_reason = "fallen";
     }
   }
+}
+
+// The plant from its time to the window's end (AVR time `end_s`).
+StepResult PilBoard::Impl::step_plant(double end_s) {
+  if (stepper_) return step_stepper_plant(end_s);
+  PlantInputs inputs;
+  if (dc_) inputs.duty = last_duty_ = dc_->take_duty();
+  if (pending_push_N_s_ != 0) plant_.push_next_interval(pending_push_N_s_);
+  pending_push_N_s_ = 0;
+  return plant_.step_to(end_s - plant_offset_s_, inputs);
+}
+
+// A window's share of the push, for the part [from_s, to_s) of it.
+void PilBoard::Impl::push_over(double from_s, double to_s, double window_s) {
+  if (pending_push_N_s_ != 0) plant_.push_next_interval(pending_push_N_s_ * (to_s - from_s) / window_s);
+}
+
+// The field as the drivers make it: at each STEP rising edge it jumps to the
+// new count and stays there until the next edge, so the plant is stepped
+// edge to edge with the count held. Edges before the plant's time (in the
+// hand) only move the count; an edge the core ran past the window's end (an
+// instruction's overshoot) waits for the next window.
+StepResult PilBoard::Impl::step_stepper_plant(double end_s) {
+  const double from_s = plant_.time_s();
+  const double to_s = end_s - plant_offset_s_;
+  const std::uint64_t end_cycle = (windows_done_ + 1) * window_cycles_;
+  StepResult result{from_s, plant_.fallen()};
+  auto hold_to = [&](double t_s) {
+    if (!(t_s > plant_.time_s() + 1e-12)) return;
+    push_over(plant_.time_s(), t_s, to_s - from_s);
+    PlantInputs inputs;
+    inputs.microstep_hold = std::array<long, 2>{field_counts_[0] - step_offset_[0], field_counts_[1] - step_offset_[1]};
+    result = plant_.step_to(t_s, inputs);
+  };
+  const auto& edges = stepper_->edges();
+  std::size_t handed = 0;
+  for (; handed < edges.size() && edges[handed].cycle <= end_cycle; ++handed) {
+    hold_to(machine_.seconds(edges[handed].cycle) - plant_offset_s_);
+    field_counts_ = edges[handed].positions;
+  }
+  hold_to(to_s);
+  stepper_->drop_edges(handed);
+  pending_push_N_s_ = 0;
+  return result;
 }
 
 bool PilBoard::Impl::drivers_enabled() const {
@@ -261,6 +305,10 @@ double PilBoard::Impl::let_go_s(double end_s) const {
 // The robot in the hand: the sensor runs on gravity, pulses move nothing.
 void PilBoard::Impl::hold_window(double end_s) {
   if (dc_) last_duty_ = dc_->take_duty();
+  if (stepper_) {
+    field_counts_ = stepper_->positions();
+    stepper_->drop_edges(stepper_->edges().size());
+  }
   truth_ = held_truth_;
   twi_->advance_to(end_s, truth_);
   ++windows_done_;

@@ -65,6 +65,16 @@ class StepperPinDecoder {
   // On now because the firmware switched the drivers on (not the reset state).
   bool switched_on() const { return enabled() && switch_on_.cycle != 0; }
 
+  // Every STEP rising edge of either wheel not yet dropped, in
+  // time order, with both wheels' counts just after it (DIR as latched at
+  // the edge): where the A4988 moves its field to the next microstep.
+  struct Edge {
+    std::uint64_t cycle = 0;
+    std::array<long, 2> positions{};
+  };
+  const std::vector<Edge>& edges() const { return edges_; }
+  void drop_edges(std::size_t count) { edges_.erase(edges_.begin(), edges_.begin() + static_cast<long>(count)); }
+
  private:
   struct Wheel {
     StepperPinDecoder* owner = nullptr;
@@ -82,6 +92,7 @@ class StepperPinDecoder {
   StepperPins pins_;
   PilCounters& counters_;
   std::array<Wheel, 2> wheels_;
+  std::vector<Edge> edges_;
   int enable_level_ = 1;       // pulled up on the carrier: drivers off until the firmware drives it low
   SwitchOn switch_on_;
 };

@@ -404,11 +404,12 @@ StepResult Plant::step_to(double time_s, const PlantInputs& inputs) {
     if (m.kind == MotorKind::stepper) {
       // The driver counts whole STEP pulses. Pulses at a steady rate are
       // evenly spaced, so the rotor's magnetic equilibrium is taken to sweep
-      // linearly through the exact (fractional) position; counted pulses
-      // (PIL) sweep from count to count.
-      const double before = m.step_position[wheel];
-      const double after = inputs.microstep_target ? static_cast<double>((*inputs.microstep_target)[wheel])
-                                                   : before + inputs.step_rate_hz[wheel] * interval;
+      // linearly through the exact (fractional) position; a target count
+      // sweeps from count to count; a held count is a step of the staircase.
+      const double after = inputs.microstep_hold     ? static_cast<double>((*inputs.microstep_hold)[wheel])
+                           : inputs.microstep_target ? static_cast<double>((*inputs.microstep_target)[wheel])
+                                                     : m.step_position[wheel] + inputs.step_rate_hz[wheel] * interval;
+      const double before = inputs.microstep_hold ? after : m.step_position[wheel];
       m.step_position[wheel] = after;
       m.microsteps[wheel] = static_cast<long>(std::floor(after + 1e-9));
       c.command_angle_rad = before * m.stepper.microstep_angle_rad;
@@ -441,6 +442,21 @@ StepResult Plant::step_to(double time_s, const PlantInputs& inputs) {
 
   if (std::abs(tilt_rad()) >= m.options.fallen_angle_rad) m.has_fallen = true;
   return StepResult{integ.getTime(), m.has_fallen};
+}
+
+void Plant::jump_microsteps_to(const std::array<long, 2>& counts) {
+  Model& m = *model_;
+  if (m.kind != MotorKind::stepper) return;
+  State& state = m.integrator->updAdvancedState();
+  std::array<WheelCommand, 2> commands{m.command(state, 0), m.command(state, 1)};
+  for (int wheel = 0; wheel < 2; ++wheel) {
+    m.step_position[wheel] = static_cast<double>(counts[wheel]);
+    m.microsteps[wheel] = counts[wheel];
+    commands[wheel].command_angle_rad = counts[wheel] * m.stepper.microstep_angle_rad;
+    commands[wheel].command_rate_rad_s = 0;
+    commands[wheel].command_t0_s = state.getTime();
+  }
+  m.set_commands(state, commands);
 }
 
 void Plant::push_next_interval(double impulse_N_s) { model_->pending_push_N_s += impulse_N_s; }

@@ -58,11 +58,11 @@ struct MilOptions {
   bool stop_when_fallen = true;
   // Stepper: drive the plant with the firmware's STEP pulses, as the PIL board
   // does (upright/step_pulses.hpp): the rates go to an emulation of the
-  // firmware's pulse timer at each control tick, and the plant is stepped
-  // every pulse_lockstep_s (a whole number of steps per control period) to
-  // the pulses counted by then, the rotor field moving linearly from count to
-  // count within each (as PilOptions::lockstep_period_s). The sensor sees the
-  // plant at each of those instants. false: the field sweeps linearly at the
+  // firmware's pulse timer at each control tick, and the plant is stepped at
+  // each pulse, the rotor field held at the count between pulses (the
+  // driver's staircase), and at least every pulse_lockstep_s (a whole number
+  // of windows per control period, as PilOptions::lockstep_period_s), where
+  // the sensor sees the plant. false: the field sweeps linearly at the
   // commanded rate over each control interval (the fractional position).
   bool stepper_pulses = false;
   double pulse_lockstep_s = 1e-3;

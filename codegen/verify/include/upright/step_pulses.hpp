@@ -1,7 +1,8 @@
 // The firmware's STEP pulse train, for MIL (MilOptions::stepper_pulses): how
 // a commanded step rate becomes pulse instants on the robot, so that MIL can
-// drive the stepper as the PIL board does (counted pulses, the plant stepped
-// every lock-step window) instead of sweeping the rotor field linearly.
+// drive the stepper as the PIL board does (the plant stepped at each pulse,
+// the field held at the count between pulses: the driver's staircase)
+// instead of sweeping the rotor field linearly.
 //
 // The firmware (firmware/motion/step_rate.cpp, firmware/drivers/stepper.cpp,
 // step_pulse.S): one free-running 16-bit Timer1 at clock / 8; each wheel owns a
@@ -22,8 +23,10 @@
 // firmware's reciprocal table is within one tick of it, motion/step_rate.hpp);
 // the firmware's own step-rate slew (kMaxStepRateDelta: the controller's
 // wheel-acceleration limit again, which only the turn can reach) is not
-// applied. In MIL the lock-step windows start at the control ticks; the
-// board's lie at whole milliseconds of AVR time, at a fixed offset from them.
+// applied. In MIL the pulses fall on Timer1 ticks; on the board each comes
+// the interrupt's latency later. MIL's lock-step windows (the sensor's view
+// of the plant) start at the control ticks; the board's lie at whole
+// milliseconds of AVR time, at a fixed offset from them.
 #pragma once
 
 #include <cstdint>
@@ -52,6 +55,9 @@ class StepPulseTrain {
   // The signed pulse count (the driver's microstep position) after every
   // pulse at or before `time_s` (non-decreasing).
   long position_at(double time_s);
+
+  // The instant of the next pulse not yet counted (infinity while stopped).
+  double next_pulse_s() const;
 
  private:
   std::int64_t tick_of(double time_s) const;

@@ -10,13 +10,14 @@
 //              optionally a pty for a real ground station              |  |
 //     ADC  <- battery voltage / spec.battery.adc_divider_ratio         |  |
 //   Plant (upright/plant.hpp) <-----------------------------------------+  |
-//     stepped to the end of every lock-step window (1 ms of AVR time)     |
-//     with the positions counted in it; its IMU kinematics then feed the  |
-//     MPU6050 model, which is also advanced to the AVR time of every I2C  |
-//     start (inputs held from the last plant step: at most one window     |
-//     stale, under the DLPF's delay). Within a window the plant's rotor   |
-//     command moves linearly between the counted positions; the edges'   |
-//     own instants are kept only in the counters.                         |
+//     stepped to every STEP rising edge of either wheel (its AVR cycle)   |
+//     and to the end of every lock-step window (1 ms of AVR time), the    |
+//     rotor field held at the count between edges (the A4988 moves its    |
+//     currents to the next microstep at the edge: a staircase); its IMU   |
+//     kinematics at the window's end then feed the MPU6050 model, which   |
+//     is also advanced to the AVR time of every I2C start (inputs held    |
+//     from the window's end: at most one window stale, under the DLPF's   |
+//     delay).                                                             |
 //
 // Fidelity notes (simavr 1.6): TWI bytes take a fixed 9 us whatever TWBR
 // says, and TWSR after SLA+W reads 0x28/0x30 instead of 0x18/0x20; simavr

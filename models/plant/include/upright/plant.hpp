@@ -77,6 +77,13 @@ struct PlantInputs {
   // with verify::MilOptions::stepper_pulses); the field moves linearly from
   // count to count over the interval.
   std::optional<std::array<long, 2>> microstep_target;
+  // Stepper, instead of the rate or the target: the field held at this whole
+  // microstep count over the interval, jumping there at its start. An A4988
+  // moves its coil currents to the next microstep within microseconds of a
+  // STEP rising edge, so stepping the plant at each edge with the count after
+  // it (the PIL board, MIL's stepper_pulses) drives the rotor with the
+  // staircase the real field is.
+  std::optional<std::array<long, 2>> microstep_hold;
   // DC gear motor: PWM duty per wheel in [-1, 1] (sign = direction).
   std::array<double, 2> duty{};
   // Ideal wheel: wheel acceleration relative to the body.
@@ -116,6 +123,11 @@ class Plant {
 
   // Integrates to `time_s` (the next control instant) with `inputs` held.
   StepResult step_to(double time_s, const PlantInputs& inputs);
+
+  // Stepper: a STEP edge at the current instant. The driver's count jumps to
+  // `counts` and the field holds there until the next step_to's inputs say
+  // otherwise (an edge that falls on the end of an interval).
+  void jump_microsteps_to(const std::array<long, 2>& counts);
 
   // A horizontal push on the body at its centre of mass, forward (+x of the
   // floor), delivered as a constant force over the next step_to interval.
