@@ -18,29 +18,12 @@ using namespace upright::verify;
 
 constexpr double kDeg = pi / 180;
 
-// Step rates that change at known steps, whatever the inputs: the delay test's probe.
-class ScriptedController : public LoopController {
- public:
-  void reset(double) override { k_ = 0; }
-  ControllerOutputs step(const ControllerInputs&) override {
-    ControllerOutputs out;
-    out.motors_enabled = true;
-    out.step_rate_left_hz = k_ >= 10 ? 1000.0 : 0.0;
-    out.step_rate_right_hz = k_ >= 20 ? -500.0 : 0.0;
-    ++k_;
-    return out;
-  }
-
- private:
-  int k_ = 0;
-};
-
 TEST(Mil, OutputIsAppliedOnePeriodLate) {
   const auto r = test::seed_robot();
   Scenario sc;
   sc.name = "probe";
   sc.duration_s = 0.06;
-  ScriptedController controller;
+  test::ScriptedController controller;
   MilOptions options;
   options.trim_s = 0;  // the script starts at the scenario's first step
   const MilRun run = run_mil(r.spec, sc, controller, options);

@@ -83,29 +83,12 @@ TEST(StepPulses, RatesClampedAtTheMaximumAndTheSlowestPeriod) {
   EXPECT_EQ(crawl.position_at(65535 / 2e6), 1);
 }
 
-// Step rates that change at known steps, whatever the inputs.
-class ScriptedController : public LoopController {
- public:
-  void reset(double) override { k_ = 0; }
-  ControllerOutputs step(const ControllerInputs&) override {
-    ControllerOutputs out;
-    out.motors_enabled = true;
-    out.step_rate_left_hz = k_ >= 10 ? 1000.0 : 0.0;
-    out.step_rate_right_hz = k_ >= 20 ? -500.0 : 0.0;
-    ++k_;
-    return out;
-  }
-
- private:
-  int k_ = 0;
-};
-
 TEST(StepPulses, MilDrivesThePlantInWholePulsesOnePeriodLate) {
   const auto r = test::seed_robot();
   Scenario sc;
   sc.name = "probe";
   sc.duration_s = 0.06;
-  ScriptedController controller;
+  test::ScriptedController controller;
   MilOptions options;
   options.trim_s = 0;
   options.stepper_pulses = true;

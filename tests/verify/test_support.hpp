@@ -4,6 +4,7 @@
 #include <string>
 
 #include "upright/design_file.hpp"
+#include "upright/mil.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace upright::verify::test {
@@ -29,5 +30,23 @@ inline const Scenario& scenario(const RobotSpec& spec, const std::string& name) 
     if (s.name == name) return s;
   throw std::runtime_error("no scenario " + name);
 }
+
+// Step rates that change at known steps, whatever the inputs: the probe of
+// the delay and pulse tests.
+class ScriptedController : public LoopController {
+ public:
+  void reset(double) override { k_ = 0; }
+  ControllerOutputs step(const ControllerInputs&) override {
+    ControllerOutputs out;
+    out.motors_enabled = true;
+    out.step_rate_left_hz = k_ >= 10 ? 1000.0 : 0.0;
+    out.step_rate_right_hz = k_ >= 20 ? -500.0 : 0.0;
+    ++k_;
+    return out;
+  }
+
+ private:
+  int k_ = 0;
+};
 
 }  // namespace upright::verify::test
