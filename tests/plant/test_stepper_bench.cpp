@@ -64,7 +64,7 @@ TEST(StepperBench, CommandedPositionFollowsStepCounts) {
   options.mount = Mount::stand;
   Plant plant(spec, options);
   PlantInputs inputs;
-  inputs.microstep_target = std::array<long, 2>{5, -3};
+  inputs.microstep_hold = std::array<long, 2>{5, -3};
   plant.step_to(0.002, inputs);
   EXPECT_EQ(plant.commanded_microsteps(0), 5);
   EXPECT_EQ(plant.commanded_microsteps(1), -3);
@@ -77,8 +77,9 @@ TEST(StepperBench, CommandedPositionFollowsStepCounts) {
 }
 
 // The staircase (PlantInputs::microstep_hold): the field is at the held count
-// from the interval's start, where the sweep to a target only reaches it at
-// the end; a STEP edge on an interval's end (jump_microsteps_to) moves it at once.
+// from the interval's start, where the sweep at the rate that reaches it only
+// gets there at the end; a STEP edge on an interval's end (jump_microsteps_to)
+// moves it at once.
 TEST(StepperCommand, HeldCountJumpsAtTheIntervalStart) {
   const RobotSpec spec = test::seed_spec();
   PlantOptions options;
@@ -86,7 +87,7 @@ TEST(StepperCommand, HeldCountJumpsAtTheIntervalStart) {
   Plant held(spec, options), swept(spec, options);
   PlantInputs hold, target;
   hold.microstep_hold = std::array<long, 2>{1, -1};
-  target.microstep_target = hold.microstep_hold;
+  target.step_rate_hz = {500, -500};  // one microstep in the 2 ms
   held.step_to(2e-3, hold);
   swept.step_to(2e-3, target);
   EXPECT_EQ(held.commanded_microsteps(0), 1);
@@ -112,8 +113,7 @@ std::vector<double> ringing(PlantOptions options) {
   const double half_microstep = 0.5 * 2 * test::kPi / 3200;
   start.wheel_rad = {half_microstep, half_microstep};
   plant.reset(start);
-  PlantInputs hold;
-  hold.microstep_target = std::array<long, 2>{0, 0};
+  const PlantInputs hold;  // no pulses: the command stays where reset put it
   std::vector<double> wheel_spin;
   for (int k = 1; k <= 150; ++k) {
     plant.step_to(k * 2e-3, hold);

@@ -404,11 +404,10 @@ StepResult Plant::step_to(double time_s, const PlantInputs& inputs) {
     if (m.kind == MotorKind::stepper) {
       // The driver counts whole STEP pulses. Pulses at a steady rate are
       // evenly spaced, so the rotor's magnetic equilibrium is taken to sweep
-      // linearly through the exact (fractional) position; a target count
-      // sweeps from count to count; a held count is a step of the staircase.
-      const double after = inputs.microstep_hold     ? static_cast<double>((*inputs.microstep_hold)[wheel])
-                           : inputs.microstep_target ? static_cast<double>((*inputs.microstep_target)[wheel])
-                                                     : m.step_position[wheel] + inputs.step_rate_hz[wheel] * interval;
+      // linearly through the exact (fractional) position; a held count is a
+      // step of the staircase.
+      const double after = inputs.microstep_hold ? static_cast<double>((*inputs.microstep_hold)[wheel])
+                                                 : m.step_position[wheel] + inputs.step_rate_hz[wheel] * interval;
       const double before = inputs.microstep_hold ? after : m.step_position[wheel];
       m.step_position[wheel] = after;
       m.microsteps[wheel] = static_cast<long>(std::floor(after + 1e-9));

@@ -72,12 +72,7 @@ struct PlantInputs {
   // driver's position advances by whole pulses; evenly spaced pulses make
   // the commanded rotor angle move linearly over the interval.
   std::array<double, 2> step_rate_hz{};
-  // Stepper, instead of the rate: the microstep position reached at the end
-  // of the interval (counted step pulses, as the PIL board sees them, and MIL
-  // with verify::MilOptions::stepper_pulses); the field moves linearly from
-  // count to count over the interval.
-  std::optional<std::array<long, 2>> microstep_target;
-  // Stepper, instead of the rate or the target: the field held at this whole
+  // Stepper, instead of the rate: the field held at this whole
   // microstep count over the interval, jumping there at its start. An A4988
   // moves its coil currents to the next microstep within microseconds of a
   // STEP rising edge, so stepping the plant at each edge with the count after
