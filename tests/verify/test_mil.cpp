@@ -20,13 +20,7 @@ constexpr double kDeg = pi / 180;
 
 TEST(Mil, OutputIsAppliedOnePeriodLate) {
   const auto r = test::seed_robot();
-  Scenario sc;
-  sc.name = "probe";
-  sc.duration_s = 0.06;
-  test::ScriptedController controller;
-  MilOptions options;
-  options.trim_s = 0;  // the script starts at the scenario's first step
-  const MilRun run = run_mil(r.spec, sc, controller, options);
+  const MilRun run = test::probe_run(r);
   const double T = r.spec.mcu.control_period_s();
   ASSERT_EQ(run.samples.size(), 30u);
   EXPECT_EQ(run.samples[0].step_rate_hz[0], 0.0);

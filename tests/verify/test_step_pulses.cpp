@@ -85,14 +85,9 @@ TEST(StepPulses, RatesClampedAtTheMaximumAndTheSlowestPeriod) {
 
 TEST(StepPulses, MilDrivesThePlantInWholePulsesOnePeriodLate) {
   const auto r = test::seed_robot();
-  Scenario sc;
-  sc.name = "probe";
-  sc.duration_s = 0.06;
-  test::ScriptedController controller;
   MilOptions options;
-  options.trim_s = 0;
   options.stepper_pulses = true;
-  const MilRun run = run_mil(r.spec, sc, controller, options);
+  const MilRun run = test::probe_run(r, options);
   ASSERT_EQ(run.samples.size(), 30u);
   ASSERT_EQ(r.spec.mcu.control_period_s(), 2 * kMs);
   for (const MilSample& s : run.samples)

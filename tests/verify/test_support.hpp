@@ -49,4 +49,15 @@ class ScriptedController : public LoopController {
   int k_ = 0;
 };
 
+// The scripted probe on the seed robot for 30 control steps from its first
+// (no trim), the stepper driven as `options` say.
+inline MilRun probe_run(const Robot& r, MilOptions options = {}) {
+  Scenario sc;
+  sc.name = "probe";
+  sc.duration_s = 0.06;
+  ScriptedController controller;
+  options.trim_s = 0;  // the script starts at the scenario's first step
+  return run_mil(r.spec, sc, controller, options);
+}
+
 }  // namespace upright::verify::test
