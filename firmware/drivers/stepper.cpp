@@ -83,7 +83,18 @@ void apply(Wheel& wheel, const StepCommand& c, uint8_t pulses, uint8_t dir_pin,
     ocr = static_cast<uint16_t>(TCNT1 + c.period_ticks);
     TIFR1 = interrupt_bit;
     TIMSK1 |= interrupt_bit;
+    return;
   }
+  // The pulse already scheduled was spaced by the old period. A wheel that
+  // speeds up, above all through a reversal (where the old rate was near
+  // zero and its period up to 32 ms), would otherwise stand still until then
+  // and jump to the new rate at once: the rotor lags the field past a full
+  // step and loses sync. It comes at most one new period from now instead,
+  // unless it is due already (its interrupt waits for this block to end and
+  // spaces the next one by the new period).
+  if (TIFR1 & interrupt_bit) return;
+  const uint16_t now = TCNT1;
+  if (static_cast<uint16_t>(ocr - now) > c.period_ticks) ocr = static_cast<uint16_t>(now + c.period_ticks);
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // The firmware's STEP pulse train as MIL emulates it (upright/step_pulses.hpp):
 // the timer's period for a rate, what a new command does to the pulse
-// already scheduled, and MIL driving the seed robot's plant with it
+// already scheduled (kept, or pulled in to one new period), and MIL driving the seed robot's plant with it
 // (MilOptions::stepper_pulses) in whole pulses, one period late.
 #include <gtest/gtest.h>
 
@@ -59,6 +59,20 @@ TEST(StepPulses, ReversalTurnsThePendingPulse) {
   EXPECT_EQ(train.position_at(1.9 * kMs), 1);
   EXPECT_EQ(train.position_at(2 * kMs), 0);
   EXPECT_EQ(train.position_at(3 * kMs), -1);
+}
+
+// A wheel reversing from a crawl: 50 steps/s put the next pulse 20 ms out;
+// 2000 steps/s the other way brings it to one new period (0.5 ms) after the
+// command, as firmware/drivers/stepper.cpp does. Kept there, the wheel would
+// stand still for 19 ms and then start at 2000 steps/s at once.
+TEST(StepPulses, FasterRatePullsThePendingPulseIn) {
+  StepPulseTrain train(seed_timer(), 0);
+  train.command(0, 50);
+  train.command(1 * kMs, -2000);
+  EXPECT_EQ(train.position_at(1.499 * kMs), 0);
+  EXPECT_EQ(train.position_at(1.5 * kMs), -1);
+  EXPECT_EQ(train.position_at(2 * kMs), -2);
+  EXPECT_EQ(train.position_at(20 * kMs), -38);
 }
 
 TEST(StepPulses, StopDropsThePendingPulseAndARestartWaitsAPeriod) {

@@ -43,7 +43,10 @@ void StepPulseTrain::command(double time_s, double rate_hz) {
   }
   const std::int64_t period =
       std::min(kSlowestPeriodTicks, static_cast<std::int64_t>(std::llround(timer_.tick_hz / magnitude)));
-  if (!running_) next_pulse_tick_ = tick_of(time_s) + period;  // first step one period from now
+  // First step one period from now; a running wheel's pending pulse at most
+  // one new period from now (firmware/drivers/stepper.cpp pulls it in).
+  const std::int64_t soonest = tick_of(time_s) + period;
+  next_pulse_tick_ = running_ ? std::min(next_pulse_tick_, soonest) : soonest;
   running_ = true;
   period_ticks_ = period;
   direction_ = rate > 0 ? 1 : -1;

@@ -11,10 +11,11 @@
 // maximum) becomes period = tick_hz / |rate| ticks, rounded; rates too slow for
 // a 16-bit period at twice its range stop the wheel, slower ones that still
 // run take the slowest period. A changed command keeps the pulse already
-// scheduled (the compare register is not touched) and spaces the following
-// ones by the new period; a direction change reverses from that pulse on; a
-// wheel started from rest steps one period after the command; a stopped
-// wheel's pending pulse is dropped.
+// scheduled if it comes within one new period, else moves it to one new
+// period from the command, and spaces the following ones by the new period;
+// a direction change reverses from that pulse on; a wheel started from rest
+// steps one period after the command; a stopped wheel's pending pulse is
+// dropped.
 //
 // Approximations: the rate reaches the timer at the control tick (the
 // firmware writes it a few microseconds into the step) and the pulse count is
