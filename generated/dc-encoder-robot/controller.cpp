@@ -8,7 +8,7 @@
 // 8-bit AVR does cheaply: every product is built from 16 x 16 -> 32-bit
 // multiplies (mul_hi, mul16_hi, mul_ss; a gain's product as narrow as its
 // error budget allows, see product()), every gain's shift is by whole bytes (a
-// left one by at most two more doublings), nothing is wider than 32 bits and
+// left one by at most seven more doublings), nothing is wider than 32 bits and
 // the step has no division. Every range and error bound is proved by the generator (manifest.json); every
 // clamp is a declared saturation site.
 #include "controller.hpp"
@@ -123,7 +123,54 @@ UPRIGHT_ALWAYS_INLINE uint32_t mul_uu(uint16_t a, uint16_t b) {
       : [a] "r"(a), [b] "r"(b));
   return p;
 }
+
+// floor(a b / 2^8) for an 8-bit b: two MULs (a 16 x 16 product takes four).
+UPRIGHT_ALWAYS_INLINE uint16_t mul_u8_hi(uint16_t a, uint8_t b) {
+  uint16_t p;
+  uint8_t lo;
+  asm("mul %A[a], %[b]\n\t"
+      "mov %[lo], r1\n\t"
+      "mul %B[a], %[b]\n\t"
+      "movw %A[p], r0\n\t"
+      "add %A[p], %[lo]\n\t"
+      "clr r1\n\t"  // eor: the carry stays
+      "adc %B[p], r1"
+      : [p] "=&r"(p), [lo] "=&r"(lo)
+      : [a] "r"(a), [b] "r"(b));
+  return p;
+}
+
+// floor((2^31 - d r) / 2^8) modulo 2^16: bits 8..23 of -(d r), so only the
+// product's lower 24 bits are formed (four MULs, no 32-bit subtraction).
+UPRIGHT_ALWAYS_INLINE int16_t residual_q23(uint16_t d, uint16_t r) {
+  uint16_t e;
+  uint8_t b0, b1, b2;
+  asm("mul %A[d], %A[r]\n\t"
+      "mov %[b0], r0\n\t"
+      "mov %[b1], r1\n\t"
+      "mul %B[d], %B[r]\n\t"
+      "mov %[b2], r0\n\t"
+      "mul %A[d], %B[r]\n\t"
+      "add %[b1], r0\n\t"
+      "adc %[b2], r1\n\t"
+      "mul %B[d], %A[r]\n\t"
+      "add %[b1], r0\n\t"
+      "adc %[b2], r1\n\t"
+      "clr r1\n\t"
+      "cp r1, %[b0]\n\t"  // the borrow of 0 - byte 0
+      "clr %A[e]\n\t"
+      "sbc %A[e], %[b1]\n\t"
+      "clr %B[e]\n\t"
+      "sbc %B[e], %[b2]"
+      : [e] "=&r"(e), [b0] "=&r"(b0), [b1] "=&r"(b1), [b2] "=&r"(b2)
+      : [d] "r"(d), [r] "r"(r));
+  return (int16_t)e;
+}
 #else
+UPRIGHT_ALWAYS_INLINE uint16_t mul_u8_hi(uint16_t a, uint8_t b) { return (uint16_t)(((uint32_t)a * b) >> 8); }
+UPRIGHT_ALWAYS_INLINE int16_t residual_q23(uint16_t d, uint16_t r) {
+  return (int16_t)((int32_t)(kTwoPow31 - (uint32_t)d * r) >> 8);
+}
 UPRIGHT_ALWAYS_INLINE int32_t mul_ss(int16_t a, int16_t b) { return (int32_t)a * (int32_t)b; }
 UPRIGHT_ALWAYS_INLINE int32_t mul_su(int16_t a, uint16_t b) { return (int32_t)a * (int32_t)(uint32_t)b; }
 UPRIGHT_ALWAYS_INLINE uint32_t mul_uu(uint16_t a, uint16_t b) { return (uint32_t)a * (uint32_t)b; }
@@ -317,14 +364,30 @@ UPRIGHT_ALWAYS_INLINE int32_t mul_by16(int32_t x, int16_t c) {
   return (int32_t)((uint32_t)mul_su(c, h.half.lo) + ((uint32_t)(uint16_t)(1u * h.half.hi * c) << 16));
 }
 
-// u * 2^n by up to three doublings, unrolled (avr-gcc -Os loops on a count
-// above one); larger n by the plain shift.
+// u * 2^n by up to seven doublings, unrolled (avr-gcc -Os loops on a count
+// above one; four cycles each); larger n by the plain shift.
 UPRIGHT_ALWAYS_INLINE uint32_t doubled(uint32_t u, int8_t n) {
-  if (n > 3) return u << n;
-  if (n >= 1) u = opaque(u + u);
-  if (n >= 2) u = opaque(u + u);
-  if (n >= 3) u = opaque(u + u);
+  if (n > 7) return u << n;
+  for (int8_t i = 0; i < n; ++i) u = opaque(u + u);  // n is a constant: unrolled
   return u;
+}
+
+// v / 2^n (floor) by up to three halvings, unrolled; larger n by the plain shift.
+UPRIGHT_ALWAYS_INLINE int32_t halved(int32_t v, int8_t n) {
+  if (n > 3) return v >> n;
+  if (n >= 1) v = opaque(v >> 1);
+  if (n >= 2) v = opaque(v >> 1);
+  if (n >= 3) v = opaque(v >> 1);
+  return v;
+}
+
+// The gyro in the rate format: in the upper half (register moves), then
+// halved down to the format (cheaper than a 16 x 16 product).
+UPRIGHT_ALWAYS_INLINE int32_t gyro_to_rate(int16_t gyro) {
+  Halves h;
+  h.half.hi = gyro;
+  h.half.lo = 0;
+  return halved(h.whole, kGyroToRateShift);
 }
 
 // v / 2^s (floor) for s >= 0, v * 2^-s for s < 0; s is a constant. avr-gcc
@@ -400,7 +463,7 @@ uint16_t reciprocal(uint16_t d) {
   const uint16_t r_lo = table_word(&kReciprocalTable[i]);
   const uint16_t drop = (uint16_t)(r_lo - table_word(&kReciprocalTable[i + 1]));
   const uint8_t f = (uint8_t)(d >> 2);  // d's place in its segment, Q8 (a 16-bit shift by 6 loops)
-  return (uint16_t)(r_lo - (uint16_t)(mul_uu(drop, f) >> 8));
+  return (uint16_t)(r_lo - mul_u8_hi(drop, f));
 }
 
 // n / d in Q31 for 0 <= n <= 5/11 d, d in [2^15, 2^16): t0 = n r is
@@ -408,7 +471,7 @@ uint16_t reciprocal(uint16_t d) {
 // leaves eps^2 (below 3e-8).
 uint32_t ratio_q31(uint16_t n, uint16_t d) {
   const uint16_t r = reciprocal(d);
-  const int16_t eps = (int16_t)((int32_t)(kTwoPow31 - mul_uu(d, r)) >> 8);  // Q23
+  const int16_t eps = residual_q23(d, r);  // Q23
   const uint32_t t0 = mul_uu(n, r);
   const int32_t correction = mul_su(eps, opaque((uint16_t)(t0 >> 16))) >> 8;  // Q30
   return t0 + (uint32_t)(correction * 2);
@@ -431,8 +494,9 @@ uint32_t atan_small(uint32_t t_q31) {
 // reduction to n <= d, then pi/4 - atan((d - n) / (d + n)) above 3/8 keeps
 // the ratio at most 5/11; d is normalised to 16 bits (the ratio is unchanged).
 // Magnitudes are 16-bit (|-32768| fits); n = d (and 0 = 0) reflect to a
-// zero ratio.
-int32_t accel_tilt(int16_t accel_x, int16_t accel_z) {
+// zero ratio. Out of line: inlined, it made the step's register allocation
+// spill (about 80 cycles more per step).
+__attribute__((noinline)) int32_t accel_tilt(int16_t accel_x, int16_t accel_z) {
   const uint16_t ay = accel_x < 0 ? (uint16_t)(0u - (uint16_t)accel_x) : (uint16_t)accel_x;
   const uint16_t ax = accel_z < 0 ? (uint16_t)(0u - (uint16_t)accel_z) : (uint16_t)accel_z;
   const bool swap = ay > ax;
@@ -474,7 +538,7 @@ int32_t accel_tilt(int16_t accel_x, int16_t accel_z) {
 // rate is low-passed for the D term.
 void update_tilt_estimate(State& s, const Inputs& in) {
   const int32_t measured = accel_tilt(in.accel_x, in.accel_z);
-  const int32_t rate = mul_ss(in.gyro_y, kRateScale) - s.gyro_bias;  // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 8.17597e-08 rad/s
+  const int32_t rate = gyro_to_rate(in.gyro_y) - s.gyro_bias;  // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 8.17597e-08 rad/s
   if (!s.started) {
     s.tilt = measured;
     s.tilt_low = 0;

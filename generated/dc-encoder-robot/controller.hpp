@@ -29,17 +29,17 @@ struct Inputs {
 };
 
 struct Outputs {
-  int32_t duty_left;            // full duty x 2^-24, range -1..1 1, error <= 0.000948221 1
+  int32_t duty_left;            // full duty x 2^-24, range -1..1 1, error <= 0.000945878 1
   int32_t duty_right;
 
   int32_t tilt;                 // rad x 2^-24, range -8.44073..8.44073 rad, error <= 3.00483e-06 rad
-  int32_t tilt_setpoint;        // rad x 2^-24, range -0.226893..0.226893 rad, error <= 0.000123025 rad
+  int32_t tilt_setpoint;        // rad x 2^-24, range -0.226893..0.226893 rad, error <= 0.000102189 rad
   bool motors_enabled;
 };
 
 // The gains the firmware may change while running (MSP SET_PID): the
 // integers of params.hpp's k<Gain> with their fixed shifts. Any value from
-// 0 to kMaxGainPercent (140) percent of the default is proved
+// 0 to kMaxGainPercent (175) percent of the default is proved
 // not to overflow and to stay within the manifest's bounds.
 struct Gains {
   int32_t speed_ki;  // default kSpeedKi: 1.18935e-05 rad per wheel rad/s (ki dt r)
@@ -64,16 +64,16 @@ struct State {
   int32_t tilt;                 // rad x 2^-24, range -8.44073..8.44073 rad, error <= 3.00483e-06 rad
   uint8_t tilt_low;             // the tilt's next 8 bits (the filter accumulates 40 bits)
   int32_t tilt_rate;            // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 8.17597e-08 rad/s
-  int32_t speed_integral;       // rad x 2^-24, range -0.226893..0.226893 rad, error <= 2.67359e-07 rad
-  int32_t angle_integral;       // count/step x 2^-16, range -33.6364..33.6364 rad/s, error <= 0.000334065 rad/s
-  int32_t wheel_speed;          // count/step x 2^-16, range -33.6364..33.6364 rad/s, error <= 0.0180315 rad/s
+  int32_t speed_integral;       // rad x 2^-24, range -0.226893..0.226893 rad, error <= 2.82918e-07 rad
+  int32_t angle_integral;       // count/step x 2^-16, range -33.6364..33.6364 rad/s, error <= 0.000343176 rad/s
+  int32_t wheel_speed;          // count/step x 2^-16, range -33.6364..33.6364 rad/s, error <= 0.0188008 rad/s
   int32_t wheel_speed_left;     // count/step x 2^-16, range -138.043..138.04 rad/s, error <= 0.00361538 rad/s
   int32_t wheel_speed_right;
   int32_t last_counts_left;     // encoder counts at the last step
   int32_t last_counts_right;
-  int32_t motor_integral_left;  // full duty x 2^-24, range -1..1 1, error <= 2.08227e-06 1
+  int32_t motor_integral_left;  // full duty x 2^-24, range -1..1 1, error <= 2.14976e-06 1
   int32_t motor_integral_right;
-  int32_t motor_error_left;     // count/step x 2^-16, range -180.577..180.581 rad/s, error <= 0.0216963 rad/s
+  int32_t motor_error_left;     // count/step x 2^-16, range -180.577..180.581 rad/s, error <= 0.0224656 rad/s
   int32_t motor_error_right;
   int32_t speed_command;        // count/step of wheel x 2^-16, range -0.5..0.5 m/s, error <= 1.47569e-06 m/s
   int32_t turn_command;         // count/step of wheel difference x 2^-16, range -3.1416..3.1416 rad/s, error <= 1.7433e-05 rad/s

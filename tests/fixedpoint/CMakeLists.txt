@@ -37,3 +37,21 @@ foreach(robot IN LISTS UPRIGHT_GENERATED_ROBOTS)
   target_link_libraries(fixedpoint_overflow_${id} PRIVATE upright_fixedpoint GTest::gtest_main)
   gtest_discover_tests(fixedpoint_overflow_${id} TEST_PREFIX "${id}." PROPERTIES LABELS sil)
 endforeach()
+
+# The generated controller's inline-assembly helpers on the simulated AVR
+# against their exact C model (every input or a dense set).
+set(_arith_generated ${PROJECT_SOURCE_DIR}/generated/seed-robot)
+set(_arith_elf ${CMAKE_CURRENT_BINARY_DIR}/avr_arithmetic.elf)
+add_custom_command(OUTPUT ${_arith_elf}
+  COMMAND ${UPRIGHT_avr_g___PROGRAM} -mmcu=atmega328p -DF_CPU=16000000UL -Os -std=gnu++14 -fno-exceptions
+          -I${_arith_generated} -o ${_arith_elf} ${CMAKE_CURRENT_SOURCE_DIR}/avr_arithmetic.cpp
+  DEPENDS avr_arithmetic.cpp ${_arith_generated}/controller.cpp ${_arith_generated}/controller.hpp
+          ${_arith_generated}/params.hpp
+  COMMENT "avr-g++: the generated controller's arithmetic helpers" VERBATIM)
+add_custom_target(fixedpoint_avr_arithmetic_elf DEPENDS ${_arith_elf})
+add_executable(fixedpoint_avr_arithmetic_tests test_avr_arithmetic.cpp)
+add_dependencies(fixedpoint_avr_arithmetic_tests fixedpoint_avr_arithmetic_elf)
+target_link_libraries(fixedpoint_avr_arithmetic_tests PRIVATE upright_board upright_spec GTest::gtest_main)
+target_compile_definitions(fixedpoint_avr_arithmetic_tests PRIVATE
+  UPRIGHT_SEED_SPEC="${PROJECT_SOURCE_DIR}/models/seed-robot.yaml" UPRIGHT_AVR_ARITHMETIC_ELF="${_arith_elf}")
+gtest_discover_tests(fixedpoint_avr_arithmetic_tests PROPERTIES LABELS unit)

@@ -68,14 +68,14 @@ double amax(double lo, double hi) { return std::max(std::fabs(lo), std::fabs(hi)
 
 int floor_div8(int f) { return f >= 0 ? f / 8 * 8 : -((-f + 7) / 8 * 8); }
 
-// The largest shift <= s that the AVR does cheaply: a whole number of bytes
-// (register moves; avr-gcc -Os loops once per bit on other counts), and for
-// a left shift at most two more bits (doublings: a coarser step would
-// multiply the product's floor). A right shift is rounded down to bytes: the
-// gain keeps at least 24 significant bits.
+// The largest shift <= s that the AVR does cheaply. A right shift is
+// rounded down to whole bytes (register moves; avr-gcc -Os loops once per
+// bit on other counts): the gain keeps at least 24 significant bits. A left
+// shift is taken as it is, whole bytes plus up to seven doublings: rounding
+// it to the next byte instead would multiply the product's floor by up to
+// 2^7 (a speed Kp of 0.4 rad/(m/s) then missed the 1 Hz step-rate budget).
 int cheap_shift(int s) {
   if (s >= 0) return s / 8 * 8;
-  while (-s % 8 > 2) --s;
   return s;
 }
 
@@ -382,7 +382,7 @@ void Analyser::tilt_block() {
   declare_site("GyroBias");
   add_constant("kMaxGyroBias", "int32_t", input_domain(d_).gyro_bias_q8_limit, "gyro LSB x 2^-8 (the int16 range)");
   add_constant("kBiasToRateShift", "int8_t", 8 - rate_frac, "gyro LSB x 2^-8 -> the rate format");
-  add_constant("kRateScale", "int16_t", 1 << rate_frac, fmt::format("gyro LSB -> gyro LSB x 2^-{} (a product: no shift loop)", rate_frac));
+  add_constant("kGyroToRateShift", "int8_t", 16 - rate_frac, "gyro LSB x 2^16 -> the rate format (halvings)");
 
   // Fall cut-off and re-arm thresholds, compared with |tilt|.
   limit_constant("FallCutoff", d_.fall_cutoff_rad, angle_, "rad: fall cut-off");

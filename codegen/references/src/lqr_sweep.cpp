@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "upright/controller_design.hpp"
+
 namespace upright::references {
 
 namespace {
@@ -165,7 +167,7 @@ LqrSweepResult sweep_lqr(const LqrPlantModel& plant, const LqrSweepOptions& opti
   LqrSweepResult result;
   result.linear_evaluations = static_cast<int>(screen.seen.size());
   result.worst_settling_s = kInfinity;
-  Screen nonlinear{plant, LqrPlantKind::nonlinear, 1.0, {}};
+  Screen nonlinear{plant, LqrPlantKind::nonlinear, kDesignTorqueFraction, {}};
   LqrCandidate best;
   best.worst_settling_s = best.total_settling_s = kInfinity;
   for (const LqrCandidate& s : shortlist) {
@@ -185,7 +187,7 @@ LqrSweepResult sweep_lqr(const LqrPlantModel& plant, const LqrSweepOptions& opti
     result.found = true;
     result.weights = best.weights;
     result.design = design_lqr(plant, result.weights);
-    evaluate_candidate(plant, result.weights, LqrPlantKind::nonlinear, 1.0, &result.runs);
+    evaluate_candidate(plant, result.weights, LqrPlantKind::nonlinear, kDesignTorqueFraction, &result.runs);
     result.worst_settling_s = best.worst_settling_s;
     for (const LqrRun& r : result.runs)
       if (r.run.metrics.settling_time_s == best.worst_settling_s) result.worst_scenario = r.run.scenario;

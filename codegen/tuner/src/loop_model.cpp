@@ -657,7 +657,15 @@ double ClosedLoop::noise_rms_wheel_rad_s(double gyro_sigma_rad_s, double accel_t
 }
 
 ResponseAccumulator::ResponseAccumulator(const Scenario& scenario, const RobotSpec& spec, double period_s)
-    : sc_(scenario), req_(spec.requirements), T_(period_s) {}
+    : sc_(scenario), req_(spec.requirements), T_(period_s) {
+  if (spec.actuator.type == ActuatorType::stepper) {
+    stepper_ = StepperLaw::from_spec(spec.actuator);
+  } else {
+    const auto& m = spec.actuator.dc_motor;
+    stall_torque_N_m_ = m.gear_ratio * m.torque_constant_N_m_per_A * spec.actuator.dc_driver.supply_V /
+                        m.winding_resistance_ohm;
+  }
+}
 
 void ResponseAccumulator::add(double time_s, double tilt, double ground_speed, double wheel, double setpoint,
                               double torque) {
@@ -669,6 +677,10 @@ void ResponseAccumulator::add(double time_s, double tilt, double ground_speed, d
   if (time_s >= req_.settling_time_s) m.late_excess = std::max({m.late_excess, tilt_bands, speed_bands});
   m.itae += time_s * (settle_abs(tilt / req_.settling_band_rad) + settle_abs(speed_error / req_.settling_band_speed_m_s)) *
             T_;
+  const double tilt_out = std::max(0.0, tilt_bands - 1), speed_out = std::max(0.0, speed_bands - 1);
+  if (count_ == 0) exit_weight_ = std::exp(time_s / kSoftExit_s), exit_growth_ = std::exp(T_ / kSoftExit_s);
+  exit_sum_ += T_ * exit_weight_ * (tilt_out * tilt_out + speed_out * speed_out);
+  exit_weight_ *= exit_growth_;
   m.peak_tilt_rad = std::max(m.peak_tilt_rad, std::fabs(tilt));
   m.peak_wheel_rad_s = std::max(m.peak_wheel_rad_s, std::fabs(wheel));
   if (count_ > 0) {
@@ -679,6 +691,8 @@ void ResponseAccumulator::add(double time_s, double tilt, double ground_speed, d
   last_wheel_ = wheel;
   m.peak_tilt_setpoint_rad = std::max(m.peak_tilt_setpoint_rad, std::fabs(setpoint));
   m.peak_torque_N_m = std::max(m.peak_torque_N_m, std::fabs(torque));
+  const double available = stepper_ ? stepper_->pull_out_torque_N_m(wheel) : stall_torque_N_m_;
+  m.peak_torque_fraction = std::max(m.peak_torque_fraction, std::fabs(torque) / available);
   if (sc_.initial_tilt_rad != 0) opposite_ = std::max(opposite_, -tilt * (sc_.initial_tilt_rad > 0 ? 1 : -1));
   if (sc_.speed_step_m_s != 0) speed_over_ = std::max(speed_over_, speed_error * (sc_.speed_step_m_s > 0 ? 1 : -1));
   ++count_;
@@ -687,9 +701,19 @@ void ResponseAccumulator::add(double time_s, double tilt, double ground_speed, d
 ResponseMetrics ResponseAccumulator::finish() const {
   ResponseMetrics m = m_;
   m.settling_time_s = last_outside_ < 0 ? 0.0 : (last_outside_ + 1) * T_;
+  // Never outside: as if a hair outside at the start.
+  m.soft_exit_s = kSoftExit_s * std::log(std::max(exit_sum_, 1e-12));
   if (sc_.initial_tilt_rad != 0) m.overshoot_fraction = opposite_ / std::fabs(sc_.initial_tilt_rad);
   else if (sc_.speed_step_m_s != 0) m.overshoot_fraction = speed_over_ / std::fabs(sc_.speed_step_m_s);
   return m;
+}
+
+double soft_exit_max_s(const std::vector<double>& exits_s) {
+  if (exits_s.empty()) return 0;
+  const double top = *std::max_element(exits_s.begin(), exits_s.end());
+  double sum = 0;
+  for (const double t : exits_s) sum += std::exp((t - top) / kSoftExit_s);
+  return top + kSoftExit_s * std::log(sum);
 }
 
 ResponseMetrics evaluate_response(const Response& r, const Scenario& sc, const RobotSpec& spec) {

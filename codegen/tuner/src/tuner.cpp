@@ -29,16 +29,29 @@ constexpr double kFeasibilityTolerance = 1e-3;
 
 // Ipopt iterations every starting point gets before the best one goes on.
 constexpr int kScreenIterations = 10;
+// Evaluations the compass search may spend on a feasible design.
+constexpr int kFeasiblePolishEvaluations = 150;
 
+// Candidates each screen of the random search passes on.
+constexpr size_t kScreened = 10;
+
+// The search box. The stepper's is wider in the filter time constant, the
+// tilt-rate low-pass and kd: its fastest designs found (worst nominal
+// settling 1.3 s where the 2 Hz / 5 s / 20 box gave 1.66 s) trust the gyro
+// for seconds and low-pass the tilt rate well under 1 Hz with a large kd, so
+// that the D path adds tilt gain above that corner without the
+// accelerometer's noise. The dc robot keeps the narrower box: in the wider one
+// its random search, at the same number of trials, found no start as good.
 std::vector<Parameter> parameters(const RobotSpec& spec) {
+  const bool stepper = spec.actuator.type == ActuatorType::stepper;
   std::vector<Parameter> p = {
-      {"filter_time_constant_s", &CascadeGains::filter_time_constant_s, 0.05, 5.0},
-      {"rate_lowpass_hz", &CascadeGains::rate_lowpass_hz, 2.0, 150.0},
+      {"filter_time_constant_s", &CascadeGains::filter_time_constant_s, 0.05, stepper ? 20.0 : 5.0},
+      {"rate_lowpass_hz", &CascadeGains::rate_lowpass_hz, stepper ? 0.1 : 2.0, 150.0},
       {"speed_kp", &CascadeGains::speed_kp, 1e-3, 5.0},
       {"speed_ki", &CascadeGains::speed_ki, 1e-4, 20.0},
       {"angle_kp", &CascadeGains::angle_kp, 0.05, 500.0},
       {"angle_ki", &CascadeGains::angle_ki, 1.0, 2e4},
-      {"angle_kd", &CascadeGains::angle_kd, 1e-3, 20.0},
+      {"angle_kd", &CascadeGains::angle_kd, 1e-3, stepper ? 50.0 : 20.0},
   };
   if (spec.controller.structure == ControllerStructure::cascade_with_motor_speed_pid) {
     p.push_back({"motor_kp", &CascadeGains::motor_kp, 1e-3, 10.0});
@@ -47,6 +60,12 @@ std::vector<Parameter> parameters(const RobotSpec& spec) {
   }
   return p;
 }
+
+// Trials of the random search for starting points. The stepper's fast basin
+// is a small part of its box: 4000 trials found no start in it (worst nominal
+// settling 2.3 s), 16000 did (1.33 s). A dc trial costs 4x as much (encoder
+// counts, friction) and 4000 find its best start.
+int random_trials(const RobotSpec& spec) { return spec.actuator.type == ActuatorType::stepper ? 16000 : 4000; }
 
 CascadeGains gains_of(const std::vector<Parameter>& params, const double* log_values, CascadeGains base) {
   for (size_t i = 0; i < params.size(); ++i) base.*params[i].field = std::exp(log_values[i]);
@@ -65,9 +84,13 @@ double max_violation(const DesignEvaluation& e, const ConstraintValue** worst = 
 }
 
 // Deterministic starting points: a seeded random search over the log-gain
-// box; the candidates that stabilise the nominal loop are ranked by their
-// nominal ITAE over the scenarios, the best of those by objective and
-// constraint violation over all corners.
+// box; the candidates that stabilise the nominal loop are screened on the
+// nominal scenarios twice, by their ITAE and by their soft settling time
+// (ResponseMetrics::soft_exit_s), and the best of each screen are ranked by
+// objective and constraint violation over all corners. Both screens are
+// needed: the seed robot's fastest designs (a slow tilt-rate filter with a
+// large kd, which acts as lead on the gyro's tilt) have a poor ITAE and never
+// passed the ITAE screen; the dc robot's best start passes only that one.
 std::vector<CascadeGains> starting_points(const TuningProblem& problem, int count) {
   const RobotSpec& spec = problem.spec();
   const std::vector<Parameter> params = parameters(spec);
@@ -78,30 +101,51 @@ std::vector<CascadeGains> starting_points(const TuningProblem& problem, int coun
   base.wheel_speed_lowpass_hz = 30;
   std::mt19937_64 engine(20261214);
   auto unit = [&engine] { return static_cast<double>(engine() >> 11) * 0x1.0p-53; };
-  std::vector<std::pair<double, CascadeGains>> stable;
+  struct Screened {
+    double itae = 0, settling_s = 0;
+    CascadeGains gains;
+  };
+  std::vector<Screened> stable;
   std::vector<double> x(params.size());
-  for (int trial = 0; trial < 4000; ++trial) {
+  const auto& scenarios = spec.requirements.scenarios;
+  std::vector<SimulationCase> cases;
+  for (const Scenario& sc : scenarios) cases.push_back({&sc, 0.0});
+  for (int trial = 0, trials = random_trials(spec); trial < trials; ++trial) {
     for (size_t i = 0; i < params.size(); ++i)
       x[i] = std::log(params[i].lo) + unit() * (std::log(params[i].hi) - std::log(params[i].lo));
     const CascadeGains g = gains_of(params, x.data(), base);
     const ClosedLoop loop(problem.plants().front(), make_controller_design(spec, g));
     if (loop.spectral_radius() >= 1.0) continue;
-    const auto& scenarios = spec.requirements.scenarios;
-    std::vector<SimulationCase> cases;
-    for (const Scenario& sc : scenarios) cases.push_back({&sc, 0.0});
     const std::vector<ResponseMetrics> results = loop.simulate_metrics(cases, spec);
-    double itae = 0;
-    for (size_t i = 0; i < scenarios.size(); ++i) itae += results[i].itae / scenarios[i].duration_s;
-    if (std::isfinite(itae)) stable.push_back({itae, g});
+    Screened c{0, 0, g};
+    std::vector<double> exits;
+    for (size_t i = 0; i < scenarios.size(); ++i) {
+      c.itae += results[i].itae / scenarios[i].duration_s;
+      exits.push_back(results[i].soft_exit_s);
+    }
+    c.settling_s = soft_exit_max_s(exits);
+    if (std::isfinite(c.itae) && std::isfinite(c.settling_s)) stable.push_back(c);
   }
-  std::sort(stable.begin(), stable.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  if (stable.size() > 20) stable.resize(20);
+  // The screens' best, each candidate once (a stable sort keeps the order
+  // deterministic). The dc robot is tuned for ITAE alone (settles_by_objective).
+  std::vector<const Screened*> screened;
+  const bool by_settling = settles_by_objective(spec);
+  std::vector<double Screened::*> keys = {&Screened::itae};
+  if (by_settling) keys.push_back(&Screened::settling_s);
+  for (auto key : keys) {
+    std::vector<const Screened*> order;
+    for (const Screened& c : stable) order.push_back(&c);
+    std::stable_sort(order.begin(), order.end(), [key](const Screened* a, const Screened* b) { return a->*key < b->*key; });
+    const size_t take = by_settling ? kScreened : 2 * kScreened;
+    for (size_t i = 0; i < order.size() && i < take; ++i)
+      if (std::find(screened.begin(), screened.end(), order[i]) == screened.end()) screened.push_back(order[i]);
+  }
   std::vector<std::pair<double, CascadeGains>> ranked;
-  for (const auto& s : stable) {
-    const DesignEvaluation e = problem.evaluate(s.second);
-    if (e.finite) ranked.push_back({e.objective + 100 * std::max(0.0, max_violation(e)), s.second});
+  for (const Screened* c : screened) {
+    const DesignEvaluation e = problem.evaluate(c->gains);
+    if (e.finite) ranked.push_back({e.objective + 100 * std::max(0.0, max_violation(e)), c->gains});
   }
-  std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<CascadeGains> out;
   for (int i = 0; i < count && i < static_cast<int>(ranked.size()); ++i) out.push_back(ranked[i].second);
   return out;
@@ -276,9 +320,15 @@ CascadeGains polish(const TuningProblem& problem, CascadeGains gains, int& evalu
   // Steps down to 0.02; finer (to 0.0025) only while no feasible design is
   // found: a design a hair outside a limit is usually a small step from it.
   auto infeasible = [](double m) { return m >= 1e6; };
-  for (double step = 0.08; step > 0.019 || (infeasible(best) && step > 0.0024); step *= 0.5) {
+  // Once feasible, the settling tuning (settles_by_objective) stops after a
+  // budget: on the dc robot its full search took 411 evaluations, 4 s of CPU,
+  // and broke the 10 s goal (settling 1.519 s on the linear model, 1.528 s
+  // after 150). The ITAE tuning polishes to the end.
+  const bool budgeted = settles_by_objective(problem.spec());
+  auto spent = [&] { return budgeted && !infeasible(best) && evaluations >= kFeasiblePolishEvaluations; };
+  for (double step = 0.08; !spent() && (step > 0.019 || (infeasible(best) && step > 0.0024)); step *= 0.5) {
     bool improved = true;
-    while (improved) {
+    while (improved && !spent()) {
       improved = false;
       for (size_t i = 0; i < params.size(); ++i) {
         for (const double direction : {1.0, -1.0}) {

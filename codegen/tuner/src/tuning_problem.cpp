@@ -15,9 +15,8 @@ namespace {
 // The linear model has no saturation and no sensor noise; the nonlinear
 // plant overshoots a few percent more (MIL: 41 % where this model said 38 %,
 // 40.8 % where it said 38 %).
-// The tuner keeps this fraction of the wheel-speed and overshoot limits. The
-// torque limit is the pull-out torque itself: the model's torque is the
-// stepper's own spring, and 95 % of it was not reachable at the heavy corner.
+// The tuner keeps this fraction of the wheel-speed and overshoot limits; of
+// the torque it keeps kDesignTorqueFraction (upright/controller_design.hpp).
 constexpr double kHeadroom = 0.95;
 
 // The complementary filter starts from one accelerometer reading; its noise
@@ -38,13 +37,26 @@ ResponseMetrics worse_of(const ResponseMetrics& a, const ResponseMetrics& b) {
   w.peak_wheel_accel_rad_s2 = std::max(a.peak_wheel_accel_rad_s2, b.peak_wheel_accel_rad_s2);
   w.peak_tilt_setpoint_rad = std::max(a.peak_tilt_setpoint_rad, b.peak_tilt_setpoint_rad);
   w.peak_torque_N_m = std::max(a.peak_torque_N_m, b.peak_torque_N_m);
+  w.peak_torque_fraction = std::max(a.peak_torque_fraction, b.peak_torque_fraction);
   w.late_excess = std::max(a.late_excess, b.late_excess);
   w.itae = 0.5 * (a.itae + b.itae);
+  w.soft_exit_s = soft_exit_max_s({a.soft_exit_s, b.soft_exit_s});
   w.effort = 0.5 * (a.effort + b.effort);
   return w;
 }
 
+// Weight of the nominal soft settling time (ResponseMetrics::soft_exit_s,
+// soft maximum over the scenarios) in the objective, per second. The bench's
+// measure is the worst nominal settling time, which the ITAE optimum does
+// not minimise: its push recovered in 2.3 s where 1.3 s was feasible. The
+// ITAE stays in the objective (it orders designs of equal settling and
+// shapes the corners' responses); a second of settling weighs as much as
+// about the ITAE of the current designs.
+constexpr double kSettlingWeight = 10.0;
+
 }  // namespace
+
+bool settles_by_objective(const RobotSpec& spec) { return spec.actuator.type == ActuatorType::stepper; }
 
 TuningProblem::TuningProblem(const RobotSpec& spec) : spec_(spec) {
   for (const Corner& c : robustness_corners(spec)) plants_.push_back(make_loop_plant(c.spec, c.name));
@@ -55,11 +67,11 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
   const auto& req = spec_.requirements;
   const bool stepper = spec_.actuator.type == ActuatorType::stepper;
   const ControllerDesign design = make_controller_design(spec_, gains);
-  const StepperLaw stepper_law = StepperLaw::from_spec(spec_.actuator);
   auto add = [&e](std::vector<ConstraintValue>& list, std::string name, double value, std::string detail) {
     if (!std::isfinite(value)) e.finite = false;
     list.push_back({std::move(name), value, std::move(detail)});
   };
+  std::vector<double> nominal_exits;
   double peak_wheel = 0, peak_accel = 0, peak_setpoint = 0, torque_ratio = 0, overshoot = 0;
   std::string wheel_at, accel_at, setpoint_at, torque_at, overshoot_at;
   for (const LoopPlant& plant : plants_) {
@@ -95,6 +107,7 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
         e.metrics.worst_settling_time_s = m.settling_time_s;
         e.metrics.worst_corner = where;
       }
+      if (nominal) nominal_exits.push_back(m.soft_exit_s);
       e.objective += (nominal ? 1.0 : 0.5 / (plants_.size() - 1)) * m.itae / sc.duration_s;
       e.objective += 100.0 * std::max(0.0, excess - 0.5) * std::max(0.0, excess - 0.5);
       auto track = [&where](double value, double& peak, std::string& at) {
@@ -104,8 +117,12 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
       track(m.peak_wheel_accel_rad_s2, peak_accel, accel_at);
       track(m.peak_tilt_setpoint_rad, peak_setpoint, setpoint_at);
       track(m.overshoot_fraction, overshoot, overshoot_at);
-      const double available = stepper ? stepper_law.pull_out_torque_N_m(m.peak_wheel_rad_s) : plant.peak_torque_N_m;
-      track(m.peak_torque_N_m / available, torque_ratio, torque_at);
+      // The stepper's torque sample by sample against the pull-out curve, as
+      // MIL checks it (the peak torque and the peak speed of a recovery do not
+      // coincide); the dc robot's peak against the stall torque.
+      const double torque_fraction =
+          settles_by_objective(spec_) ? m.peak_torque_fraction : m.peak_torque_N_m / plant.peak_torque_N_m;
+      track(torque_fraction, torque_ratio, torque_at);
       if (nominal) {
         e.objective += 1e-3 * m.effort;
         ScenarioMetrics s;
@@ -116,11 +133,12 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
         s.peak_tilt_rad = m.peak_tilt_rad;
         s.peak_step_rate_hz = m.peak_wheel_rad_s * design.counts_per_rad;
         s.peak_wheel_accel_rad_s2 = m.peak_wheel_accel_rad_s2;
-        s.peak_torque_fraction = m.peak_torque_N_m / available;
+        s.peak_torque_fraction = torque_fraction;
         e.metrics.nominal.push_back(s);
       }
     }
   }
+  if (settles_by_objective(spec_)) e.objective += kSettlingWeight * soft_exit_max_s(nominal_exits);
   // Headroom: the linear model has no saturation, the real loop does.
   add(e.constraints, "wheel_speed", peak_wheel / (kHeadroom * design.max_wheel_speed_rad_s) - 1,
       fmt::format("peak wheel speed {:.1f} rad/s at {}, limit 90% of {:.1f}", peak_wheel, wheel_at,
@@ -135,9 +153,10 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
       fmt::format("overshoot {:.0f}% at {}, allowed {:.0f}% ({:.0f}% of the spec's {:.0f}%)", 100 * overshoot,
                   overshoot_at, 100 * kHeadroom * req.max_overshoot_fraction, 100 * kHeadroom,
                   100 * req.max_overshoot_fraction));
-  add(e.constraints, "torque", torque_ratio - 1,
-      fmt::format("peak torque {:.0f}% of what the motor gives at that speed, at {}; limit 100%", 100 * torque_ratio,
-                  torque_at));
+  const double torque_limit = settles_by_objective(spec_) ? kDesignTorqueFraction : 1.0;
+  add(e.constraints, "torque", torque_ratio / torque_limit - 1,
+      fmt::format("peak torque {:.0f}% of what the motor gives at that speed, at {}; limit {:.0f}%", 100 * torque_ratio,
+                  torque_at, 100 * torque_limit));
   const ClosedLoop nominal(plants_.front(), design);
   const LoopMargins mg = nominal.margins();
   e.metrics.gain_margin_db = mg.gain_margin_db;

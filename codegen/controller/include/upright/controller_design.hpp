@@ -57,6 +57,16 @@ struct ControllerDesign {
   }
 };
 
+// The share of what the motor gives at each speed (stepper: its pull-out
+// torque; dc: the stall torque) that a design may use on the model; the rest
+// is for what the model leaves out or varies (sensor noise, the driver's
+// microstep staircase, the pulse timer). The tuner holds a stepper cascade to
+// it (a dc robot's uses a quarter of its stall torque; upright::
+// settles_by_objective) and the LQR reference is held to the same, so that
+// bench/tune compares the two within the same limits. MIL's requirement stays
+// the whole torque.
+inline constexpr double kDesignTorqueFraction = 0.9;
+
 ControllerDesign make_controller_design(const RobotSpec& spec, const CascadeGains& gains);
 
 }  // namespace upright

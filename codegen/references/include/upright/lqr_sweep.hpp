@@ -9,8 +9,10 @@
 //      on the nonlinear Simbody plant, and the best of them within the
 //      limits there refined a few coordinate steps on that plant: the
 //      result is the reference.
-// The linear screen asks for torque under torque_margin of what the motor
-// gives, so that the nonlinear plant (pull-out curve, slip) rarely rejects it.
+// The nonlinear plant asks for torque under kDesignTorqueFraction of what the
+// motor gives (upright/controller_design.hpp), the tuned cascade's own limit;
+// the linear screen asks for a little less, so that the nonlinear plant
+// (pull-out curve, slip) rarely rejects its candidates.
 #pragma once
 
 #include <limits>
@@ -22,7 +24,7 @@
 namespace upright::references {
 
 struct LqrSweepOptions {
-  double linear_torque_margin = 0.9;
+  double linear_torque_margin = 0.8;
   int refine_starts = 3;          // grid points refined
   int nonlinear_candidates = 3;   // checked on the Simbody plant
   int nonlinear_refine_evaluations = 10;  // then refined there

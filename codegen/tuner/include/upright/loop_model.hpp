@@ -14,11 +14,13 @@
 #pragma once
 
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "upright/actuator_laws.hpp"
 #include "upright/controller_design.hpp"
 #include "upright/spec.hpp"
 
@@ -94,6 +96,12 @@ struct LoopMargins {
   bool crossover_found = false;
 };
 
+// How soft soft_exit_s is: an excursion this much later counts e times more.
+inline constexpr double kSoftExit_s = 0.05;
+
+// Soft maximum of soft exit times (of several runs): kSoftExit_s log sum exp(t / kSoftExit_s).
+double soft_exit_max_s(const std::vector<double>& exits_s);
+
 // Scenario performance read off a response.
 struct ResponseMetrics {
   double settling_time_s = 0;   // duration + period when it never settles
@@ -103,8 +111,19 @@ struct ResponseMetrics {
   double peak_wheel_accel_rad_s2 = 0;
   double peak_tilt_setpoint_rad = 0;
   double peak_torque_N_m = 0;
+  // The largest |torque| over what the motor gives at that instant's wheel
+  // speed (stepper: its pull-out curve; dc: the stall torque), as MIL checks
+  // it sample by sample: the peak torque and the peak speed of a recovery do
+  // not coincide, and comparing the two peaks asked 1.8x what MIL needed.
+  double peak_torque_fraction = 0;
   double itae = 0;              // integral of t (|tilt|/band + |speed error|/band) dt
   double late_excess = 0;       // from the required settling time on: the largest |tilt| or |speed error|, in bands
+  // A smooth stand-in for the settling time (the last exit from the band):
+  // kSoftExit_s log of the sum over samples of dt exp(t / kSoftExit_s) times
+  // the squared excess beyond the band, a soft maximum of the instants the
+  // response is outside it. Gradients of the last exit itself are zero
+  // between jumps of a period; this one moves with every sample outside.
+  double soft_exit_s = 0;
   double effort = 0;            // sum of the squared changes of the wheel signal from step to step, (rad/s)^2
 };
 
@@ -120,9 +139,14 @@ class ResponseAccumulator {
   const Scenario& sc_;          // both outlive the accumulator
   const RequirementsSpec& req_;
   double T_;
+  std::optional<StepperLaw> stepper_;  // the pull-out curve; none: a dc motor
+  double stall_torque_N_m_ = 0;        // dc
   ResponseMetrics m_;
   long count_ = 0, last_outside_ = -1;
   double last_wheel_ = 0, opposite_ = 0, speed_over_ = 0;
+  double exit_sum_ = 0;         // sum of dt exp(t / kSoftExit_s) excess^2
+  double exit_weight_ = 0;      // exp(t / kSoftExit_s) at the next sample, by one product a period
+  double exit_growth_ = 1;
 };
 
 class ClosedLoop {

@@ -1,6 +1,8 @@
-// Ipopt over the cascade's gains. The objective is time-weighted error (ITAE)
-// of tilt and speed over the spec's scenarios on the nominal plant, plus the
-// step rate that sensor noise causes; the constraints are the spec's
+// Ipopt over the cascade's gains. The objective is time-weighted error
+// (ITAE) of tilt and speed over the spec's scenarios, for a stepper robot
+// plus a smooth stand-in for the worst nominal settling time
+// (ResponseMetrics::soft_exit_s, soft maximum over the scenarios), plus the
+// step rate (or duty) that sensor noise causes; the constraints are the spec's
 // requirements at every robustness corner (spectral radius, settling, peak
 // wheel speed, acceleration, tilt set-point and torque) and its stability
 // margins at the nominal point. A recovery from a tilt must meet them with
@@ -62,5 +64,19 @@ class TuningProblem {
 };
 
 TuneResult tune(const RobotSpec& spec, const TuneOptions& options = {});
+
+// Whether the tuning aims at the settling time: a stepper robot. Its ITAE
+// optimum recovered from the push in 2.3 s where 1.3 s was feasible, so it
+// gets the soft settling time in the objective and in the start screen, a
+// wider box and screen (parameters, random_trials), a polish budget, and its
+// torque held sample by sample to kDesignTorqueFraction of the pull-out
+// curve. The dc robot keeps the ITAE tuning (torque: its peak against the
+// stall torque, which it uses a quarter of). The other dc designs tried (the
+// settling tuning's, push settled in 1.43 s against this one's 1.50 s, and
+// two from changed torque checks and limits) ended 0.23-0.69 deg from MIL in SIL,
+// where the spec allows 0.2 deg and this one 0.17: 6 s of balancing on the
+// gearbox's Coulomb friction and whole encoder counts is chaotic, and the
+// two levels meet the push or the speed step from different states.
+bool settles_by_objective(const RobotSpec& spec);
 
 }  // namespace upright

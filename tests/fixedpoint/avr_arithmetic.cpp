@@ -1,0 +1,82 @@
+// AVR program: the generated controller's inline-assembly helpers against
+// their exact model in plain C (avr-gcc's own 32-bit arithmetic), over every
+// input or a dense set; it sends the mismatch counts over the UART and
+// sleeps with interrupts off. The controller's source is included so that
+// its internal helpers are in reach.
+#include <avr/interrupt.h>
+#include <avr/io.h>
+#include <avr/sleep.h>
+
+#include "controller.cpp"
+
+namespace seed_robot {
+
+// Every normalised divisor with the reciprocal the atan2 pairs it with, and
+// with an arbitrary second factor (every byte pattern of both operands).
+uint32_t residual_mismatches() {
+  uint32_t bad = 0;
+  for (uint32_t d = 0x8000; d <= 0xFFFF; ++d) {
+    const uint16_t rs[2] = {reciprocal((uint16_t)d), (uint16_t)(d * 40503u)};
+    for (uint16_t r : rs) {
+      const int16_t exact = (int16_t)((int32_t)(kTwoPow31 - (uint32_t)d * r) >> 8);
+      if (residual_q23((uint16_t)d, r) != exact) ++bad;
+    }
+  }
+  return bad;
+}
+
+// Every 16-bit a at eight 8-bit factors, and every 8-bit b at four a.
+uint32_t mul_u8_mismatches() {
+  uint32_t bad = 0;
+  const uint8_t bs[8] = {0, 1, 2, 0x55, 0x7F, 0x80, 0xAA, 0xFF};
+  for (uint32_t a = 0; a <= 0xFFFF; ++a)
+    for (uint8_t b : bs)
+      if (mul_u8_hi((uint16_t)a, b) != (uint16_t)(((uint32_t)a * b) >> 8)) ++bad;
+  const uint16_t as[4] = {0xFFFF, 0x8001, 0x00FF, 0x1234};
+  for (uint16_t a : as)
+    for (uint16_t b = 0; b <= 0xFF; ++b)
+      if (mul_u8_hi(a, (uint8_t)b) != (uint16_t)(((uint32_t)a * b) >> 8)) ++bad;
+  return bad;
+}
+
+// Every gyro reading.
+uint32_t gyro_mismatches() {
+  uint32_t bad = 0;
+  for (int32_t g = -32768; g <= 32767; ++g)
+    if (gyro_to_rate((int16_t)g) != g * ((int32_t)1 << (16 - kGyroToRateShift))) ++bad;
+  return bad;
+}
+
+}  // namespace seed_robot
+
+namespace {
+
+void send(uint8_t b) {
+  while (!(UCSR0A & _BV(UDRE0))) {
+  }
+  UDR0 = b;
+}
+
+void send32(uint32_t v) {
+  for (uint8_t i = 0; i < 4; ++i) send((uint8_t)(v >> (8 * i)));
+}
+
+}  // namespace
+
+int main() {
+  UBRR0H = 0;
+  UBRR0L = (uint8_t)(F_CPU / 8 / 115200 - 1);  // 115200 baud, double speed
+  UCSR0A = _BV(U2X0);
+  UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
+  UCSR0B = _BV(TXEN0);
+  send('A');
+  send32(seed_robot::residual_mismatches());
+  send32(seed_robot::mul_u8_mismatches());
+  send32(seed_robot::gyro_mismatches());
+  send('Z');
+  while (!(UCSR0A & _BV(TXC0))) {
+  }
+  cli();
+  sleep_enable();
+  sleep_cpu();
+}
