@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     const std::string ns = "seed_robot::";
     const std::string anon = ns + "blocks::";  // the anonymous namespace, named in the copy
     functions = {ns + "step",         anon + "accel_tilt",     anon + "ratio_q31",
-                 anon + "atan_small", anon + "update_tilt_estimate", anon + "update_command",
+                 anon + "atan_excess", anon + "update_tilt_estimate", anon + "update_command",
                  anon + "speed_loop", anon + "angle_loop",     anon + "motor_outputs"};
   }
   PilOptions o;

@@ -166,7 +166,28 @@ UPRIGHT_ALWAYS_INLINE int16_t residual_q23(uint16_t d, uint16_t r) {
       : [d] "r"(d), [r] "r"(r));
   return (int16_t)e;
 }
+
+// whole:low += step, a 40-bit sum (low the fraction byte, step in its
+// units): one carry chain, step's upper bytes and sign onto whole.
+UPRIGHT_ALWAYS_INLINE void add_40(int32_t& whole, uint8_t& low, int32_t step) {
+  uint8_t sign;
+  asm("mov %[s], %D[step]\n\t"
+      "lsl %[s]\n\t"        // the carry is step's sign
+      "sbc %[s], %[s]\n\t"  // 0 or 0xFF
+      "add %[l], %A[step]\n\t"
+      "adc %A[w], %B[step]\n\t"
+      "adc %B[w], %C[step]\n\t"
+      "adc %C[w], %D[step]\n\t"
+      "adc %D[w], %[s]"
+      : [w] "+r"(whole), [l] "+r"(low), [s] "=&r"(sign)
+      : [step] "r"(step));
+}
 #else
+UPRIGHT_ALWAYS_INLINE void add_40(int32_t& whole, uint8_t& low, int32_t step) {
+  const uint16_t sum = (uint16_t)(low + (uint8_t)step);  // 0..510: its bit 8 carries
+  whole += (step >> 8) + (uint8_t)(sum >> 8);
+  low = (uint8_t)sum;
+}
 UPRIGHT_ALWAYS_INLINE uint16_t mul_u8_hi(uint16_t a, uint8_t b) { return (uint16_t)(((uint32_t)a * b) >> 8); }
 UPRIGHT_ALWAYS_INLINE int16_t residual_q23(uint16_t d, uint16_t r) {
   return (int16_t)((int32_t)(kTwoPow31 - (uint32_t)d * r) >> 8);
@@ -403,7 +424,37 @@ UPRIGHT_ALWAYS_INLINE int32_t shift(int32_t v, int8_t s) {
   return (int32_t)doubled((uint32_t)v, (int8_t)-s);
 }
 
-inline int32_t clamp(int32_t x, int32_t limit, uint8_t site) {
+// x held to +-limit, a constant. For a limit of at least 2^16, x's upper
+// half tells most values well inside (|x| below the limit's whole multiples
+// of 2^16) with one 16-bit compare, and of the rest its sign says which one
+// 32-bit compare can bite; below 2^16 the halves decide with 16-bit
+// compares. The result is that of the two 32-bit compares.
+UPRIGHT_ALWAYS_INLINE int32_t clamp(int32_t x, int32_t limit, uint8_t site) {
+  const int16_t whole = (int16_t)(limit >> 16);
+  if (whole > 0) {
+    const int16_t h = hi16(x);
+    if ((uint16_t)((uint16_t)h + (uint16_t)whole) < (uint16_t)(2 * whole)) return x;
+    if (h >= 0) {
+      if (x <= limit) return x;
+      UPRIGHT_SATURATED(site);
+      return limit;
+    }
+    if (x >= -limit) return x;
+    UPRIGHT_SATURATED(site);
+    return -limit;
+  }
+  if (limit > 0) {  // below 2^16: inside only with an upper half of 0 or -1
+    const int16_t h = hi16(x);
+    const uint16_t lo = (uint16_t)x;
+    if (h >= 0) {
+      if (h == 0 && lo <= (uint16_t)limit) return x;
+      UPRIGHT_SATURATED(site);
+      return limit;
+    }
+    if (h == -1 && lo >= (uint16_t)(0x10000L - limit)) return x;
+    UPRIGHT_SATURATED(site);
+    return -limit;
+  }
   if (x > limit) {
     UPRIGHT_SATURATED(site);
     return limit;
@@ -477,18 +528,22 @@ uint32_t ratio_q31(uint16_t n, uint16_t d) {
   return t0 + (uint32_t)(correction * 2);
 }
 
-// atan(t) for t = t_q31 / 2^31 in [0, 5/11], Q32: t minus the chord of g
+// g(t) = t - atan(t) for t = t_q31 / 2^31 in [0, 5/11], Q21: the chord of g
 // between t = i / 256 and (i + 1) / 256.
-uint32_t atan_small(uint32_t t_q31) {
+uint16_t atan_excess(uint32_t t_q31) {
   Halves h;
   h.whole = (int32_t)t_q31;
   const uint8_t i = (uint8_t)((uint16_t)h.half.hi >> 7);                    // t_q31 >> 23
   const uint16_t f = (uint16_t)(opaque((uint16_t)(t_q31 >> 8)) << 1);  // t's place in the segment, Q16
   const uint16_t g_lo = table_word(&kAtanExcessTable[i]);
   const uint16_t rise = (uint16_t)(table_word(&kAtanExcessTable[i + 1]) - g_lo);
-  const uint16_t g = (uint16_t)(g_lo + (uint16_t)(mul_uu(rise, f) >> 16));  // Q21
-  return (t_q31 << 1) - (uint32_t)shift(g, -11);
+  return (uint16_t)(g_lo + (uint16_t)(mul_uu(rise, f) >> 16));
 }
+
+// When the tilt format is Q32 floored by one byte (kOctantToTiltShift 8, a
+// filter time constant under about 14 s): atan(t) = 2 t_q31 - 2^11 g in Q32
+// has 2^11 g whole in it (8 g), so the floor falls on 2 t_q31 alone.
+const int32_t kQuarterPiTilt = (int32_t)(kQuarterPiQ32 >> 8);
 
 // Tilt from gravity, atan2(-accel_x, accel_z), in the tilt format. Octant
 // reduction to n <= d, then pi/4 - atan((d - n) / (d + n)) above 3/8 keeps
@@ -505,7 +560,16 @@ __attribute__((noinline)) int32_t accel_tilt(int16_t accel_x, int16_t accel_z) {
   // n / d > 3/8, i.e. n > floor(3 d / 8) = floor((d + floor(d / 2)) / 4);
   // d <= 2^15 keeps d + d / 2 in 16 bits.
   const bool reflect = n > (uint16_t)((uint16_t)(d + (d >> 1)) >> 2);
-  uint32_t a = 0;  // atan of the reduced ratio, Q32
+  // The four folds back to the circle as bits of one byte (opaque): as
+  // comparisons their operands stayed live across the ratio and the atan,
+  // ten registers saved and restored. Bit 7 is accel_z's sign bit.
+  uint8_t folds = (uint8_t)((uint8_t)((uint16_t)accel_z >> 8) & 0x80);
+  if (accel_x >= 0) folds |= 0x40;  // y <= 0: atan2(-0.0, x < 0) is -pi
+  if (swap) folds |= 0x02;
+  if (reflect) folds |= 0x01;
+  folds = opaque(folds);
+  uint32_t t2 = 0;  // twice the reduced ratio, Q32 (its atan is t2 - 2^11 g)
+  uint16_t g = 0;   // t - atan(t), Q21
   if (n != d) {
     if (reflect) {
       const uint16_t sum = (uint16_t)(d + n);  // below 2^16: n < d <= 2^15
@@ -520,13 +584,27 @@ __attribute__((noinline)) int32_t accel_tilt(int16_t accel_x, int16_t accel_z) {
       d = (uint16_t)(d << 1);
       n = (uint16_t)(n << 1);
     }
-    a = atan_small(ratio_q31(n, d));
+    const uint32_t t = ratio_q31(n, d);
+    g = atan_excess(t);
+    t2 = t << 1;
   }
-  const uint32_t octant = reflect ? kQuarterPiQ32 - a : a;  // angle in [0, pi/4], Q32
-  int32_t angle = (int32_t)(octant >> kOctantToTiltShift);
-  if (swap) angle = kHalfPi - angle;
-  if (accel_z < 0) angle = kPi - angle;
-  if (accel_x >= 0) angle = -angle;  // y <= 0: atan2(-0.0, x < 0) is -pi
+  // The octant's angle in [0, pi/4], tilt format: floor(atan / 2^8), or
+  // floor((pi/4 - atan) / 2^8) with the borrow of the low bytes (pi/4 in Q32
+  // and t2).
+  // Other formats take the Q32 angle and its floor (a constant branch).
+  int32_t angle;
+  if (kOctantToTiltShift == 8) {
+    const int32_t t2_tilt = (int32_t)(t2 >> 8);
+    const int32_t g_tilt = (int32_t)doubled(g, 3);
+    angle = t2_tilt - g_tilt;
+    if (folds & 0x01) angle = kQuarterPiTilt - t2_tilt - ((uint8_t)t2 > (uint8_t)kQuarterPiQ32 ? 1 : 0) + g_tilt;
+  } else {
+    const uint32_t a = t2 - doubled(g, 11);
+    angle = (int32_t)(((folds & 0x01) ? kQuarterPiQ32 - a : a) >> kOctantToTiltShift);
+  }
+  if (folds & 0x02) angle = kHalfPi - angle;
+  if (folds & 0x80) angle = kPi - angle;
+  if (folds & 0x40) angle = -angle;
   return angle;
 }
 
@@ -547,9 +625,7 @@ void update_tilt_estimate(State& s, const Inputs& in) {
   }
   const int32_t step = shift(mul_hi(measured - s.tilt, kFilterBlend), kFilterBlendShift) +
                        shift(mul16_hi(in.gyro_y, kRateToTilt), kRateToTiltShift) - s.bias_to_tilt;  // tilt x 2^-8
-  const uint16_t low = (uint16_t)(s.tilt_low + (uint8_t)step);  // 0..510: its bit 8 carries
-  s.tilt += (step >> 8) + (uint8_t)(low >> 8);
-  s.tilt_low = (uint8_t)low;
+  add_40(s.tilt, s.tilt_low, step);
   s.tilt_rate += shift(mul_hi(rate - s.tilt_rate, kRateLowpass), kRateLowpassShift);
 }
 

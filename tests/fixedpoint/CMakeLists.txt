@@ -13,6 +13,14 @@ target_link_libraries(fixedpoint_sil_tests PRIVATE upright_sil_generated upright
 target_compile_definitions(fixedpoint_sil_tests PRIVATE ${FIXEDPOINT_TEST_DEFS})
 gtest_discover_tests(fixedpoint_sil_tests PROPERTIES LABELS sil)
 
+# The committed seed controller's atan2 on the host against the proved model.
+add_executable(fixedpoint_generated_atan_tests test_generated_atan.cpp)
+target_include_directories(fixedpoint_generated_atan_tests PRIVATE ${PROJECT_SOURCE_DIR}/generated/seed-robot
+                           ${PROJECT_SOURCE_DIR}/codegen/fixedpoint/src)
+target_link_libraries(fixedpoint_generated_atan_tests PRIVATE upright_fixedpoint GTest::gtest_main)
+target_compile_definitions(fixedpoint_generated_atan_tests PRIVATE ${FIXEDPOINT_TEST_DEFS})
+gtest_discover_tests(fixedpoint_generated_atan_tests PROPERTIES LABELS unit)
+
 # `upright generate --check` on every spec in models/.
 file(GLOB FIXEDPOINT_SPECS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/*.yaml)
 foreach(spec IN LISTS FIXEDPOINT_SPECS)

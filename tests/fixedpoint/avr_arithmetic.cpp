@@ -1,7 +1,7 @@
-// AVR program: the generated controller's inline-assembly helpers against
-// their exact model in plain C (avr-gcc's own 32-bit arithmetic), over every
-// input or a dense set; it sends the mismatch counts over the UART and
-// sleeps with interrupts off. The controller's source is included so that
+// AVR program: the generated controller's inline-assembly helpers (and clamp's
+// fast paths) against their exact model in plain C (avr-gcc's own 32-bit
+// arithmetic), over every input or a dense set; it sends the mismatch
+// counts over the UART and sleeps with interrupts off. The controller's source is included so that
 // its internal helpers are in reach.
 #include <avr/interrupt.h>
 #include <avr/io.h>
@@ -47,6 +47,55 @@ uint32_t gyro_mismatches() {
   return bad;
 }
 
+// add_40 against the 40-bit sum in plain C: every step byte pattern's edges
+// (0, +-1, the byte and sign boundaries) and a pseudo-random spread, at
+// tilts that carry or borrow through every byte, with every low byte.
+uint32_t add_40_mismatches() {
+  uint32_t bad = 0;
+  const int32_t steps[12] = {0, 1, -1, 255, 256, -256, -257, 65535L, -65536L, 16777215L, -16777216L, 2147483647L};
+  const int32_t tilts[6] = {0, -1, 255, -256, 16777215L, -2147483647L};
+  uint32_t random = 1;
+  for (uint16_t k = 0; k < 12 + 100; ++k) {
+    random = random * 1664525u + 1013904223u;
+    const int32_t step = k < 12 ? steps[k] : (int32_t)random >> (k % 24);
+    for (int32_t tilt : tilts)
+      for (uint16_t low = 0; low <= 0xFF; ++low) {
+        int32_t whole = tilt;
+        uint8_t l = (uint8_t)low;
+        add_40(whole, l, step);
+        const int32_t hi = (int32_t)((uint32_t)tilt + (uint32_t)(step >> 8) + ((low + (uint16_t)(step & 0xFF)) >> 8));
+        if (whole != hi || l != (uint8_t)(low + (uint16_t)step)) ++bad;
+      }
+  }
+  return bad;
+}
+
+// clamp's 16-bit fast paths against the two plain 32-bit compares, at a
+// constant limit (as every call site has one): x around each edge the fast
+// paths test (+-limit, +-its whole multiples of 2^16, the halves' 0 / -1
+// boundaries), and a coarse sweep of the whole int32 range.
+int32_t clamp_model(int32_t x, int32_t limit) { return x > limit ? limit : x < -limit ? -limit : x; }
+
+template <int32_t Limit>
+uint32_t clamp_mismatches_at() {
+  uint32_t bad = 0;
+  const int32_t whole = (Limit >> 16) * 65536L;
+  const int32_t edges[8] = {Limit, -Limit, whole, -whole, 0, -1, 65535L, -65536L};
+  for (int32_t e : edges)
+    for (int32_t dx = -300; dx <= 300; ++dx)
+      if (clamp(e + dx, Limit, 0) != clamp_model(e + dx, Limit)) ++bad;
+  for (int32_t x = -2147483647L; x < 2147483647L - 40009L * 8; x += 40009L * 8)
+    if (clamp(x, Limit, 0) != clamp_model(x, Limit)) ++bad;
+  return bad;
+}
+
+// The seed's limits (both kinds) and a few beside them.
+uint32_t clamp_mismatches() {
+  return clamp_mismatches_at<kTiltSetpointLimit>() + clamp_mismatches_at<kMaxWheelSpeed>() +
+         clamp_mismatches_at<kMaxWheelStep>() + clamp_mismatches_at<kMaxGyroBias>() + clamp_mismatches_at<1>() +
+         clamp_mismatches_at<65535L>() + clamp_mismatches_at<65536L>() + clamp_mismatches_at<2147418111L>();
+}
+
 }  // namespace seed_robot
 
 namespace {
@@ -73,6 +122,8 @@ int main() {
   send32(seed_robot::residual_mismatches());
   send32(seed_robot::mul_u8_mismatches());
   send32(seed_robot::gyro_mismatches());
+  send32(seed_robot::clamp_mismatches());
+  send32(seed_robot::add_40_mismatches());
   send('Z');
   while (!(UCSR0A & _BV(TXC0))) {
   }
