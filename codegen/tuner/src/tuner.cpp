@@ -35,23 +35,24 @@ constexpr int kFeasiblePolishEvaluations = 150;
 // Candidates each screen of the random search passes on.
 constexpr size_t kScreened = 10;
 
-// The search box. The stepper's is wider in the filter time constant, the
-// tilt-rate low-pass and kd: its fastest designs found (worst nominal
+// The search box. The settling tuning's (settles_by_objective: the stepper
+// robot's) is wider in the filter time constant, the tilt-rate low-pass and
+// kd: its fastest designs found (worst nominal
 // settling 1.3 s where the 2 Hz / 5 s / 20 box gave 1.66 s) trust the gyro
 // for seconds and low-pass the tilt rate well under 1 Hz with a large kd, so
 // that the D path adds tilt gain above that corner without the
 // accelerometer's noise. The dc robot keeps the narrower box: in the wider one
 // its random search, at the same number of trials, found no start as good.
 std::vector<Parameter> parameters(const RobotSpec& spec) {
-  const bool stepper = spec.actuator.type == ActuatorType::stepper;
+  const bool wide = settles_by_objective(spec);
   std::vector<Parameter> p = {
-      {"filter_time_constant_s", &CascadeGains::filter_time_constant_s, 0.05, stepper ? 20.0 : 5.0},
-      {"rate_lowpass_hz", &CascadeGains::rate_lowpass_hz, stepper ? 0.1 : 2.0, 150.0},
+      {"filter_time_constant_s", &CascadeGains::filter_time_constant_s, 0.05, wide ? 20.0 : 5.0},
+      {"rate_lowpass_hz", &CascadeGains::rate_lowpass_hz, wide ? 0.1 : 2.0, 150.0},
       {"speed_kp", &CascadeGains::speed_kp, 1e-3, 5.0},
       {"speed_ki", &CascadeGains::speed_ki, 1e-4, 20.0},
       {"angle_kp", &CascadeGains::angle_kp, 0.05, 500.0},
       {"angle_ki", &CascadeGains::angle_ki, 1.0, 2e4},
-      {"angle_kd", &CascadeGains::angle_kd, 1e-3, stepper ? 50.0 : 20.0},
+      {"angle_kd", &CascadeGains::angle_kd, 1e-3, wide ? 50.0 : 20.0},
   };
   if (spec.controller.structure == ControllerStructure::cascade_with_motor_speed_pid) {
     p.push_back({"motor_kp", &CascadeGains::motor_kp, 1e-3, 10.0});
@@ -65,7 +66,7 @@ std::vector<Parameter> parameters(const RobotSpec& spec) {
 // is a small part of its box: 4000 trials found no start in it (worst nominal
 // settling 2.3 s), 16000 did (1.33 s). A dc trial costs 4x as much (encoder
 // counts, friction) and 4000 find its best start.
-int random_trials(const RobotSpec& spec) { return spec.actuator.type == ActuatorType::stepper ? 16000 : 4000; }
+int random_trials(const RobotSpec& spec) { return settles_by_objective(spec) ? 16000 : 4000; }
 
 CascadeGains gains_of(const std::vector<Parameter>& params, const double* log_values, CascadeGains base) {
   for (size_t i = 0; i < params.size(); ++i) base.*params[i].field = std::exp(log_values[i]);
