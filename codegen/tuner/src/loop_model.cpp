@@ -661,9 +661,7 @@ ResponseAccumulator::ResponseAccumulator(const Scenario& scenario, const RobotSp
   if (spec.actuator.type == ActuatorType::stepper) {
     stepper_ = StepperLaw::from_spec(spec.actuator);
   } else {
-    const auto& m = spec.actuator.dc_motor;
-    stall_torque_N_m_ = m.gear_ratio * m.torque_constant_N_m_per_A * spec.actuator.dc_driver.supply_V /
-                        m.winding_resistance_ohm;
+    stall_torque_N_m_ = DcMotorLaw::from_spec(spec.actuator).torque_per_duty_N_m();
   }
 }
 

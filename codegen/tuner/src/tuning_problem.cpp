@@ -117,12 +117,7 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
       track(m.peak_wheel_accel_rad_s2, peak_accel, accel_at);
       track(m.peak_tilt_setpoint_rad, peak_setpoint, setpoint_at);
       track(m.overshoot_fraction, overshoot, overshoot_at);
-      // The stepper's torque sample by sample against the pull-out curve, as
-      // MIL checks it (the peak torque and the peak speed of a recovery do not
-      // coincide); the dc robot's peak against the stall torque.
-      const double torque_fraction =
-          settles_by_objective(spec_) ? m.peak_torque_fraction : m.peak_torque_N_m / plant.peak_torque_N_m;
-      track(torque_fraction, torque_ratio, torque_at);
+      track(m.peak_torque_fraction, torque_ratio, torque_at);
       if (nominal) {
         e.objective += 1e-3 * m.effort;
         ScenarioMetrics s;
@@ -133,7 +128,7 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
         s.peak_tilt_rad = m.peak_tilt_rad;
         s.peak_step_rate_hz = m.peak_wheel_rad_s * design.counts_per_rad;
         s.peak_wheel_accel_rad_s2 = m.peak_wheel_accel_rad_s2;
-        s.peak_torque_fraction = torque_fraction;
+        s.peak_torque_fraction = m.peak_torque_fraction;
         e.metrics.nominal.push_back(s);
       }
     }
