@@ -13,13 +13,68 @@ target_link_libraries(fixedpoint_sil_tests PRIVATE upright_sil_generated upright
 target_compile_definitions(fixedpoint_sil_tests PRIVATE ${FIXEDPOINT_TEST_DEFS})
 gtest_discover_tests(fixedpoint_sil_tests PROPERTIES LABELS sil)
 
-# The committed seed controller's atan2 on the host against the proved model.
-add_executable(fixedpoint_generated_atan_tests test_generated_atan.cpp)
-target_include_directories(fixedpoint_generated_atan_tests PRIVATE ${PROJECT_SOURCE_DIR}/generated/seed-robot
-                           ${PROJECT_SOURCE_DIR}/codegen/fixedpoint/src)
-target_link_libraries(fixedpoint_generated_atan_tests PRIVATE upright_fixedpoint GTest::gtest_main)
-target_compile_definitions(fixedpoint_generated_atan_tests PRIVATE ${FIXEDPOINT_TEST_DEFS})
+# A generated controller's atan2 on the host against the proved model (the committed seed robot here).
+function(upright_atan_test target generated_dir spec design octant_shift namespace)
+  add_executable(${target} test_generated_atan.cpp)
+  target_include_directories(${target} PRIVATE ${generated_dir} ${PROJECT_SOURCE_DIR}/codegen/fixedpoint/src)
+  target_link_libraries(${target} PRIVATE upright_fixedpoint GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE ${FIXEDPOINT_TEST_DEFS} UPRIGHT_GENERATED_NAMESPACE=${namespace}
+    UPRIGHT_ATAN_SPEC="${spec}" UPRIGHT_ATAN_DESIGN="${design}" UPRIGHT_ATAN_OCTANT_SHIFT=${octant_shift})
+endfunction()
+upright_atan_test(fixedpoint_generated_atan_tests ${PROJECT_SOURCE_DIR}/generated/seed-robot
+  ${PROJECT_SOURCE_DIR}/models/seed-robot.yaml ${PROJECT_SOURCE_DIR}/generated/seed-robot/design.yaml 8 seed_robot)
 gtest_discover_tests(fixedpoint_generated_atan_tests PROPERTIES LABELS unit)
+
+# The slow-filter fixture: the seed robot with a 16 s filter time constant,
+# generated at build time (no committed design reaches its code). Its tilt
+# range needs Q16, so the atan2 takes the template's other octant shift, and
+# budgets loosened to what that format allows (0.5 deg, 200 Hz) let the
+# generator narrow products to the half and narrow forms. Spec and design
+# are the committed seed's with those four values replaced.
+set(_fixture slow-filter-robot)
+set(_fixture_dir ${CMAKE_CURRENT_BINARY_DIR}/${_fixture})
+# Replaces regex in the variable's text, or stops the configure if it finds nothing.
+function(upright_fixture_edit var regex replacement)
+  string(REGEX REPLACE "${regex}" "${replacement}" _edited "${${var}}")
+  if(_edited STREQUAL "${${var}}")
+    message(FATAL_ERROR "tests/fixedpoint: the slow-filter fixture found no '${regex}' to replace")
+  endif()
+  set(${var} "${_edited}" PARENT_SCOPE)
+endfunction()
+file(READ ${PROJECT_SOURCE_DIR}/models/seed-robot.yaml _spec)
+upright_fixture_edit(_spec "\n  name: seed-robot\n" "\n  name: ${_fixture}\n")
+upright_fixture_edit(_spec "tilt_error_budget_deg: [0-9.]+" "tilt_error_budget_deg: 0.5")
+upright_fixture_edit(_spec "step_rate_error_budget_hz: [0-9.]+" "step_rate_error_budget_hz: 200")
+file(READ ${PROJECT_SOURCE_DIR}/generated/seed-robot/design.yaml _design)
+upright_fixture_edit(_design "filter_time_constant_s: [-0-9.eE+]+" "filter_time_constant_s: 16")
+set(_fixture_spec ${_fixture_dir}/${_fixture}.yaml)
+set(_fixture_design ${_fixture_dir}/design.yaml)
+file(CONFIGURE OUTPUT ${_fixture_spec} CONTENT "${_spec}" @ONLY)
+file(CONFIGURE OUTPUT ${_fixture_design} CONTENT "${_design}" @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/seed-robot.yaml
+             ${PROJECT_SOURCE_DIR}/generated/seed-robot/design.yaml)
+file(GLOB _templates CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/templates/*.mustache)
+set(_fixture_generated ${_fixture_dir}/generated)
+add_custom_command(OUTPUT ${_fixture_generated}/controller.cpp ${_fixture_generated}/controller.hpp
+                          ${_fixture_generated}/params.hpp
+  COMMAND upright generate ${_fixture_spec} --design ${_fixture_design} --out ${_fixture_generated}
+  DEPENDS upright ${_fixture_spec} ${_fixture_design} ${_templates}
+  COMMENT "upright generate: the slow-filter fixture" VERBATIM)
+add_custom_target(fixedpoint_slow_filter_generated DEPENDS ${_fixture_generated}/controller.cpp)
+
+upright_atan_test(fixedpoint_slow_filter_atan_tests ${_fixture_generated} ${_fixture_spec} ${_fixture_design} 16
+  slow_filter_robot)
+add_dependencies(fixedpoint_slow_filter_atan_tests fixedpoint_slow_filter_generated)
+gtest_discover_tests(fixedpoint_slow_filter_atan_tests TEST_PREFIX "slow_filter." PROPERTIES LABELS unit)
+
+add_executable(fixedpoint_slow_filter_sil_tests test_sil_fixture.cpp ${_fixture_generated}/controller.cpp
+               ${PROJECT_SOURCE_DIR}/codegen/fixedpoint/adapter/generated_adapter.cpp)
+target_include_directories(fixedpoint_slow_filter_sil_tests PRIVATE ${_fixture_generated})
+target_link_libraries(fixedpoint_slow_filter_sil_tests PRIVATE upright_fixedpoint GTest::gtest_main)
+target_compile_definitions(fixedpoint_slow_filter_sil_tests PRIVATE ${FIXEDPOINT_TEST_DEFS}
+  UPRIGHT_GENERATED_NAMESPACE=slow_filter_robot UPRIGHT_GENERATED_ROBOT="${_fixture}"
+  UPRIGHT_FIXTURE_ROBOT="${_fixture}" UPRIGHT_FIXTURE_SPEC="${_fixture_spec}" UPRIGHT_FIXTURE_DESIGN="${_fixture_design}")
+gtest_discover_tests(fixedpoint_slow_filter_sil_tests PROPERTIES LABELS sil)
 
 # `upright generate --check` on every spec in models/.
 file(GLOB FIXEDPOINT_SPECS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/*.yaml)

@@ -1,7 +1,10 @@
-// The generated controller's atan2 (compiled here for the host from the
-// committed seed-robot controller.cpp) against the analyser's exact integer
-// model, whose error bound the plan proves: every accel_x at a spread of
-// accel_z and the other way round, the octant edges, and random pairs.
+// A generated controller's atan2 (compiled here for the host: the committed
+// seed-robot controller.cpp, or the slow-filter fixture's, see
+// CMakeLists.txt) against the analyser's exact integer model, whose error
+// bound the plan proves: every accel_x at a spread of accel_z and the other
+// way round, the octant edges, and random pairs. The build names the robot:
+// UPRIGHT_GENERATED_NAMESPACE, UPRIGHT_ATAN_SPEC, UPRIGHT_ATAN_DESIGN and the
+// octant shift its tilt format gives, UPRIGHT_ATAN_OCTANT_SHIFT.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -16,8 +19,11 @@ using namespace upright;
 using namespace upright::fixedpoint;
 
 TEST(GeneratedAtan2, EqualsTheProvedModelBitForBit) {
-  const auto r = test::robot("seed-robot");
+  const auto r = test::robot_from(UPRIGHT_ATAN_SPEC, UPRIGHT_ATAN_DESIGN);
   const FixedPointPlan plan = analyse(r.spec, r.design);
+  // The seed's tilt format takes the template's fast path (octant shift 8),
+  // the fixture's the other (16): both must stay covered.
+  EXPECT_EQ(UPRIGHT_GENERATED_NAMESPACE::kOctantToTiltShift, UPRIGHT_ATAN_OCTANT_SHIFT);
   // fixed_accel_tilt(plan, ...) with its constants made once.
   atan_impl::AtanConstants k = atan_impl::make_constants(plan.signal("tilt").format.frac);
   k.reciprocal = plan.atan_reciprocal_table;
@@ -25,7 +31,7 @@ TEST(GeneratedAtan2, EqualsTheProvedModelBitForBit) {
   long mismatches = 0, checked = 0;
   auto check = [&](int x, int z) {
     ++checked;
-    if (seed_robot::accel_tilt(static_cast<int16_t>(x), static_cast<int16_t>(z)) !=
+    if (UPRIGHT_GENERATED_NAMESPACE::accel_tilt(static_cast<int16_t>(x), static_cast<int16_t>(z)) !=
         atan_impl::accel_tilt(k, static_cast<int16_t>(x), static_cast<int16_t>(z)))
       ++mismatches;
   };

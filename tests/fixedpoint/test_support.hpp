@@ -19,12 +19,17 @@ struct Robot {
   ControllerDesign design;
 };
 
-inline Robot robot(const std::string& name) {
+// A spec and a design file by path.
+inline Robot robot_from(const std::string& spec_path, const std::string& design_path) {
   Robot r;
-  r.spec = load_spec(repo("models/" + name + ".yaml"));
-  r.gains = read_design_file(repo("generated/" + name + "/design.yaml")).gains;
+  r.spec = load_spec(spec_path);
+  r.gains = read_design_file(design_path).gains;
   r.design = make_controller_design(r.spec, r.gains);
   return r;
+}
+
+inline Robot robot(const std::string& name) {
+  return robot_from(repo("models/" + name + ".yaml"), repo("generated/" + name + "/design.yaml"));
 }
 
 }  // namespace upright::fixedpoint::test
