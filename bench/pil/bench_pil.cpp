@@ -24,13 +24,22 @@ using namespace upright;
 
 namespace {
 
-FunctionProfile profile(const RobotSpec& spec, const std::string& elf, const std::string& function) {
+std::vector<FunctionProfile> profiles(const RobotSpec& spec, const std::string& elf,
+                                      const std::vector<std::string>& functions) {
   PilOptions o;
   o.seconds = 1.0;  // the program ends (sleeps with interrupts off) well before
   o.plant.mount = Mount::stand;
-  o.profile_functions = {function};
-  const PilRun run = run_pil(spec, elf, o);
-  return run.profiles.at(0);
+  o.profile_functions = functions;
+  return run_pil(spec, elf, o).profiles;
+}
+
+FunctionProfile profile(const RobotSpec& spec, const std::string& elf, const std::string& function) {
+  return profiles(spec, elf, {function}).at(0);
+}
+
+// Cycles per step that a profiled callee of the step takes.
+double per_step(const FunctionProfile& callee, const FunctionProfile& step) {
+  return callee.mean_cycles * static_cast<double>(callee.calls) / static_cast<double>(step.calls);
 }
 
 void print(const char* what, const FunctionProfile& p) {
@@ -175,13 +184,25 @@ int main(int argc, char** argv) {
   std::printf("bench/pil (%s, ATmega328P at %.0f MHz, avr-g++ -Os; cycles exact from simavr)\n", spec.name.c_str(),
               spec.mcu.clock_hz / 1e6);
   std::printf("filter + controller alone, same inputs:\n");
-  const FunctionProfile fixed = profile(spec, UPRIGHT_FIXED_BENCH_ELF, ns + "::step");
+  // The step, and inside it the arithmetic the error budgets ask for: the
+  // gain products (their out-of-line routines) and the atan2.
+  const std::vector<FunctionProfile> fixed_parts = profiles(
+      spec, UPRIGHT_FIXED_BENCH_ELF,
+      {ns + "::step", "upright_mul_hi", "upright_mul16_hi", ns + "::(anonymous namespace)::accel_tilt"});
+  const FunctionProfile& fixed = fixed_parts.at(0);
   const FunctionProfile floating = profile(spec, UPRIGHT_FLOAT_BENCH_ELF, "float_step");
   print("generated fixed point", fixed);
   print("float with atan2f", floating);
   std::printf("  float / fixed (mean): %.2f  (goal: fixed <= 1000 cycles: %s; >= 10x fewer than float: %s)\n",
               floating.mean_cycles / fixed.mean_cycles, fixed.max_cycles <= 1000 ? "met" : "MISSED",
               floating.mean_cycles >= 10 * fixed.mean_cycles ? "met" : "MISSED");
+  const double products = per_step(fixed_parts.at(1), fixed) + per_step(fixed_parts.at(2), fixed);
+  const double atan = per_step(fixed_parts.at(3), fixed);
+  std::printf("  inside the fixed-point step, per step: gain products %.1f cycles (mul_hi x %.1f, mul16_hi x %.1f), "
+              "atan2 %.1f; together %.1f, the 10x goal's whole step %.1f\n",
+              products, static_cast<double>(fixed_parts.at(1).calls) / fixed.calls,
+              static_cast<double>(fixed_parts.at(2).calls) / fixed.calls, atan, products + atan,
+              floating.mean_cycles / 10);
 
   std::printf("the firmware on the PIL board (stand, 3 s, ground-station traffic), as specified (%.0f Hz):\n",
               spec.mcu.control_rate_hz);

@@ -206,9 +206,11 @@ UPRIGHT_ALWAYS_INLINE uint32_t mul_uu(uint16_t a, uint16_t b) { return (uint32_t
 // avr-gcc's calling convention (x in r25:r22, k in r21:r18, result in
 // r25:r22) and touches only call-clobbered registers, so it has no register
 // saves of its own. MULS/MULSU read r16..r23 only: x_hi moves to r23:r22
-// once x_lo is used up. r31 is a zero byte until the end.
+// once x_lo is used up. r31 is a zero byte until the end. Typed and sized
+// as a function (as is upright_mul16_hi), so that bench/pil can time it.
 extern "C" int32_t upright_mul_hi(int32_t x, int32_t k);
 asm(".pushsection .text.upright_mul_hi,\"ax\",@progbits\n"
+    ".type upright_mul_hi, @function\n"
     "upright_mul_hi:\n\t"
     "clr r31\n\t"
     // floor(k_hi x_lo / 2^16) -> r27:r26, its byte 1 in r30
@@ -275,6 +277,7 @@ asm(".pushsection .text.upright_mul_hi,\"ax\",@progbits\n"
     "movw r24, r26\n\t"
     "clr r1\n\t"
     "ret\n"
+    ".size upright_mul_hi, .-upright_mul_hi\n"
     ".popsection");
 
 inline int32_t mul_hi(int32_t x, int32_t k) { return upright_mul_hi(x, k); }
@@ -289,6 +292,7 @@ inline int32_t mul_hi(int32_t x, int32_t k) { return upright_mul_hi(x, k); }
 // (x in r25:r24, k in r23:r20, result in r25:r22).
 extern "C" int32_t upright_mul16_hi(int16_t x, int32_t k);
 asm(".pushsection .text.upright_mul16_hi,\"ax\",@progbits\n"
+    ".type upright_mul16_hi, @function\n"
     "upright_mul16_hi:\n\t"
     "movw r18, r24\n\t"
     "clr r31\n\t"
@@ -333,6 +337,7 @@ asm(".pushsection .text.upright_mul16_hi,\"ax\",@progbits\n"
     "movw r22, r26\n\t"
     "clr r1\n\t"
     "ret\n"
+    ".size upright_mul16_hi, .-upright_mul16_hi\n"
     ".popsection");
 
 inline int32_t mul16_hi(int16_t x, int32_t k) { return upright_mul16_hi(x, k); }

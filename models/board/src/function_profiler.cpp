@@ -19,7 +19,11 @@ std::string demangled_name(const char* symbol) {
   char* text = abi::__cxa_demangle(symbol, nullptr, nullptr, &status);
   std::string name = status == 0 && text ? text : symbol;
   std::free(text);
-  const std::size_t paren = name.find('(');
+  // The argument list starts at the first parenthesis that is not a namespace's.
+  const std::string anonymous = "(anonymous namespace)";
+  std::size_t paren = name.find('(');
+  while (paren != std::string::npos && name.compare(paren, anonymous.size(), anonymous) == 0)
+    paren = name.find('(', paren + anonymous.size());
   return paren == std::string::npos ? name : name.substr(0, paren);
 }
 
