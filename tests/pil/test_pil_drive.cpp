@@ -9,15 +9,15 @@
 // within the spec's SIL tolerance (0.2 deg).
 //
 // The board steps the plant at each STEP rising edge, the rotor field held at
-// the count between edges (the A4988's staircase), and MIL sweeps the field
-// linearly at the commanded rate (its default). Measured with the committed
-// design: tilt within 0.139 deg, ground speed within 0.028 m/s, settling
-// 1.568 s against MIL's 1.446 s, overshoot 35.5 against 34.3 %. Against
-// MIL's pulse-level drive (MilOptions::stepper_pulses, the same staircase
-// from an emulation of the firmware's timer) 0.175 deg and 0.052 m/s: that
-// emulation's timing parts from the firmware's by more than the sweep does
-// (docs/FINDINGS.md). When the board counted pulses per 1 ms window it rang
-// the rotor's 30 Hz mode: 0.40 deg from the sweep. The gains are the
+// the count between edges (the A4988's staircase), with the error-controlled
+// integrator (upright::pulse_driven); MIL sweeps the field linearly at the
+// commanded rate (its default). Measured with the committed design: tilt
+// within 0.083 deg, ground speed within 0.011 m/s, settling 0.931 s against
+// MIL's 0.924 s, overshoot 28.7 against 28.3 %. Against MIL's pulse-level
+// drive (MilOptions::stepper_pulses, the same staircase from an emulation of
+// the firmware's timer) 0.044 deg, 0.010 m/s and 0.931 against 0.930 s. With
+// the board's plant on 1 ms Euler steps, whose error rectified at the pulses
+// into an accelerometer offset, PIL settled in 1.000 s. The gains are the
 // committed design's.
 #include <algorithm>
 #include <cstdio>
@@ -204,13 +204,14 @@ TEST(PilDrive, SpeedStepFollowsMilWithQuietSensors) {
   EXPECT_LT(p.settling_time_s, req.settling_time_s);
   // Settling is the last crossing of a 0.05 m/s band: with the two ground
   // speeds a few hundredths apart the crossing can move by tenths (1.76 vs
-  // 1.45 s when the board counted pulses per 1 ms window). Measured 1.568 vs
-  // 1.446 s and 35.5 vs 34.3 % overshoot: bounds that catch a regression,
-  // not tolerances.
+  // 1.45 s when the board counted pulses per 1 ms window, with an earlier
+  // design). Measured 0.931 vs 0.924 s and 28.7 vs 28.3 % overshoot: bounds
+  // that catch a regression, not tolerances.
   EXPECT_NEAR(p.settling_time_s, mil.metrics.settling_time_s, 0.25);
   EXPECT_NEAR(p.overshoot_fraction, mil.metrics.overshoot_fraction, 0.05);
-  // The tolerance for the tilt; for the speed, what is measured (0.028 m/s) with room.
-  EXPECT_LT(a.speed_gap_m_s, 0.045);
+  // The tolerance for the tilt; for the speed, what was measured with an
+  // earlier design (0.028 m/s; 0.011 now) with room, held to 0.025.
+  EXPECT_LT(a.speed_gap_m_s, 0.025);
   EXPECT_LE(a.tilt_gap_rad, req.sil_tilt_tolerance_rad);
 }
 

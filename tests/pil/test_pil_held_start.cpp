@@ -16,11 +16,11 @@
 // against the envelope of MIL runs over several noise seeds.
 //
 // The board steps the plant at each STEP rising edge with the rotor field
-// held at the count between edges (the A4988's staircase); MIL sweeps the
-// field linearly (its default). With quiet sensors PIL follows it within
-// 0.131 deg (0.105 deg against MIL's pulse-level drive, stepper_pulses; the
-// 1 ms-window board was 0.144 deg from the sweep), and the spec's noise
-// leaves PIL at most 0.36 deg outside the envelope of MIL's noise seeds.
+// held at the count between edges (the A4988's staircase, integrated with
+// upright::pulse_driven's error control); MIL sweeps the field linearly (its
+// default). With quiet sensors PIL follows it within 0.097 deg (0.127 deg
+// against MIL's pulse-level drive, stepper_pulses), and the spec's noise
+// leaves PIL at most 0.43 deg outside the envelope of MIL's noise seeds.
 #include <algorithm>
 #include <cstdio>
 #include <utility>
@@ -154,9 +154,9 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
               kEnvelopeSeeds, outside * 180 / pi, spec.requirements.sil_tilt_tolerance_rad * 180 / pi,
               pointwise * 180 / pi, pointwise_at);
   for (const verify::MilRun& m : mil) EXPECT_FALSE(m.metrics.fell);
-  // NOT the spec's tolerance: this PIL realisation (sensor seed 1) lies 0.36
-  // deg outside the envelope (0.43 when the board counted pulses per 1 ms
-  // window; 0.41 deg outside 32 seeds' envelope with an earlier design), PIL seeds
+  // NOT the spec's tolerance: this PIL realisation (sensor seed 1) lies 0.43
+  // deg outside the envelope (0.36 with an earlier design; 0.41 deg outside
+  // 32 seeds' envelope with another), PIL seeds
   // 2-5 within 0.18 deg; the single-sample filter seed at arming spreads the
   // start by about 0.13 deg RMS. The chain itself is held to the tolerance by
   // FollowsMilSampleBySampleWithQuietSensors; this bound catches a regression.

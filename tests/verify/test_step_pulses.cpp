@@ -123,9 +123,10 @@ TEST(StepPulses, MilDrivesThePlantInWholePulsesOnePeriodLate) {
 // stepped at each, the field held between): the same robot as with the
 // linear sweep, bar what the pulse timing adds (PIL's comparison is
 // tests/pil/test_pil_drive.cpp). Measured with the committed design: peak
-// tilt 6.18 deg against 5.91, settling 1.56 s against 1.40 s (the last
-// crossing of the speed band); bounds that catch a regression, not
-// tolerances.
+// tilt 7.19 deg against 7.18, settling 0.854 s against 0.844 s (the last
+// crossing of the speed band; 0.884 s when the plant took 1 ms Euler steps
+// between the pulses, upright::pulse_driven); bounds that catch a
+// regression, not tolerances.
 TEST(StepPulses, SpeedStepAsWithTheLinearSweep) {
   const auto r = test::seed_robot();
   const Scenario& sc = test::scenario(r.spec, "speed_step");
@@ -139,8 +140,46 @@ TEST(StepPulses, SpeedStepAsWithTheLinearSweep) {
               pulsed.metrics.settling_time_s, pulsed.metrics.peak_tilt_rad * 180 / pi);
   EXPECT_FALSE(pulsed.metrics.fell);
   EXPECT_TRUE(pulsed.metrics.settled);
-  EXPECT_NEAR(pulsed.metrics.peak_tilt_rad, linear.metrics.peak_tilt_rad, 0.5 * pi / 180);
-  EXPECT_NEAR(pulsed.metrics.settling_time_s, linear.metrics.settling_time_s, 0.5);
+  EXPECT_NEAR(pulsed.metrics.peak_tilt_rad, linear.metrics.peak_tilt_rad, 0.25 * pi / 180);
+  EXPECT_NEAR(pulsed.metrics.settling_time_s, linear.metrics.settling_time_s, 0.2);
+}
+
+// What the accelerometer reads of the tilt while the pulses drive the robot:
+// its offset from the true tilt (the sensor's bias; the chassis accelerates
+// on average no more than the swept field makes it) as with the linear sweep.
+// On 1 ms semi-explicit Euler steps from edge to edge the integrator's error
+// rectified at the pulses: at this corner, driving at 0.2 m/s, the offset
+// was 0.060 rad against the sweep's 0.023 (0.037 at 0.1 ms steps), the
+// estimate followed it and 5 of 27 pulse-level runs failed. With
+// upright::pulse_driven's error control it is 0.0239 rad.
+TEST(StepPulses, AccelerometerOffsetAsWithTheLinearSweepAtAHeavyCorner) {
+  const auto r = test::seed_robot();
+  const std::string name = "mass+20% com-20% inertia-20%";
+  const RobotSpec* corner = nullptr;
+  const std::vector<Corner> corners = robustness_corners(r.spec);
+  for (const Corner& c : corners)
+    if (c.name == name) corner = &c.spec;
+  ASSERT_NE(corner, nullptr) << "no corner " << name;
+  const Scenario& sc = test::scenario(r.spec, "speed_step");
+  auto mean_offset_rad = [&](bool pulses) {
+    ReferenceLoopController controller(r.design);
+    MilOptions options;
+    options.stepper_pulses = pulses;
+    const MilRun run = run_mil(*corner, sc, controller, options, name);
+    double sum = 0;
+    int n = 0;
+    for (const MilSample& s : run.samples) {
+      if (s.time_s < 2.0) continue;  // driving at the commanded speed
+      sum += std::atan2(-static_cast<double>(s.inputs.accel_x), static_cast<double>(s.inputs.accel_z)) - s.tilt_rad;
+      ++n;
+    }
+    return n > 0 ? sum / n : NAN;
+  };
+  const double swept = mean_offset_rad(false);
+  const double pulsed = mean_offset_rad(true);
+  std::printf("%s, speed step: accelerometer minus true tilt %.4f rad (linear sweep), %.4f rad (pulses)\n",
+              name.c_str(), swept, pulsed);
+  EXPECT_NEAR(pulsed, swept, 0.003);
 }
 
 // The DC robot has no STEP pulses: the option leaves its run as it was.

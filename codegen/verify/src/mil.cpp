@@ -161,7 +161,7 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
   run.corner = corner;
   run.period_s = T;
 
-  Plant plant(spec, options.plant);
+  Plant plant(spec, stepper && options.stepper_pulses ? pulse_driven(options.plant) : options.plant);
   PlantPoint start;
   start.tilt_rad = scenario.initial_tilt_rad;
   plant.reset(start);

@@ -110,13 +110,21 @@ ImuKinematics held_still(double tilt_rad) {
   return k;
 }
 
+// A stepper on the floor is stepped edge to edge (upright::pulse_driven); on
+// the stand the body is clamped, the sensor still, and Euler keeps the board
+// faster than real time with both wheels at the top step rate.
+PlantOptions plant_options(const RobotSpec& spec, const PlantOptions& options) {
+  const bool stepper = spec.actuator.type == ActuatorType::stepper;
+  return stepper && options.mount == Mount::floor ? pulse_driven(options) : options;
+}
+
 }  // namespace
 
 PilBoard::Impl::Impl(const RobotSpec& spec, const std::string& elf_path, const PilOptions& options)
     : spec_(spec),
       options_(options),
       machine_(elf_path, spec.mcu.clock_hz, spec.battery.adc_reference_V),
-      plant_(spec, options.plant),
+      plant_(spec, plant_options(spec, options.plant)),
       chip_(chip_params(spec, options.sensor_seed)) {
   if (!(options_.lockstep_period_s > 0) || options_.lockstep_period_s > 1e-3)
     throw std::invalid_argument("PIL board: the lock-step period must be in (0, 1 ms]");

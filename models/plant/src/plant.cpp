@@ -346,6 +346,11 @@ double Plant::Model::wheel_accel_rad_s2(const State& state, int wheel) const {
 
 // ------------------------------------------------------------------ the plant
 
+PlantOptions pulse_driven(PlantOptions options) {
+  options.integrator = PlantIntegrator::runge_kutta_merson;
+  return options;
+}
+
 Plant::Plant(const RobotSpec& spec, PlantOptions options)
     : model_(std::make_unique<Model>(spec, options, motor_kind(spec, options))) {
   Model& m = *model_;

@@ -66,6 +66,22 @@ struct PlantOptions {
   double accuracy = 1e-6;         // error-controlled integrators
 };
 
+// The options of a stepper plant driven pulse by pulse (the PIL board, MIL's
+// stepper_pulses): the field is a staircase and the plant is stepped from
+// one STEP edge to the next, in intervals as uneven as the pulses. There the
+// fixed-step semi-explicit Euler integrator, converged for the swept field
+// (MIL's settling times agree with 0.25 ms steps within 4 ms), is not: its
+// error does not average out over steps as uneven as the pulses and leaves a
+// steady error in the accelerometer's view of the chassis. At a heavy corner of the seed,
+// driving at 0.2 m/s, the accelerometer's tilt was 0.060 rad off the true one
+// where the swept field's is 0.023 (the sensor's bias; 0.037 with 0.1 ms
+// steps), the estimate followed it and 5 of 27 pulse-level MIL runs failed.
+// The error-controlled RK-Merson reads within 0.001 rad of the swept field
+// and passes all 27 (tests/verify/test_step_pulses.cpp). It costs about five
+// evaluations per pulse interval, so the PIL board keeps Euler on the stand,
+// where the body is clamped and the wheels spin at the top step rate.
+PlantOptions pulse_driven(PlantOptions options);
+
 // Held over one control interval (from the current time to step_to's target).
 struct PlantInputs {
   // Stepper: signed STEP pulse rate per wheel (microsteps per second). The
