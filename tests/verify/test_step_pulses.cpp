@@ -6,10 +6,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 
 #include "test_support.hpp"
 #include "upright/mil.hpp"
 #include "upright/step_pulses.hpp"
+#include "upright/verify.hpp"
 
 namespace {
 
@@ -180,6 +182,28 @@ TEST(StepPulses, AccelerometerOffsetAsWithTheLinearSweepAtAHeavyCorner) {
   std::printf("%s, speed step: accelerometer minus true tilt %.4f rad (linear sweep), %.4f rad (pulses)\n",
               name.c_str(), swept, pulsed);
   EXPECT_NEAR(pulsed, swept, 0.003);
+}
+
+// The committed seed design against every requirement at every corner with
+// the firmware's pulses (MIL's default sweeps the field:
+// Mil.CommittedSeedDesignMeetsTheSpecAtEveryCorner). Worst settling 1.806 s
+// (push at mass-20 % com-20 % inertia-20 %), peak torque 97.7 % of pull-out
+// (from 10 deg at mass+20 % com-20 % inertia+20 %): with the plant on 1 ms
+// Euler steps between the pulses 5 of these 27 runs failed (that torque read
+// 100 %, two settling times passed 3 s and two pushes never settled).
+TEST(StepPulses, CommittedSeedDesignMeetsTheSpecAtEveryCornerWithThePulses) {
+  const auto r = test::seed_robot();
+  MilOptions options;
+  options.stepper_pulses = true;
+  const auto runs =
+      run_scenarios(r.spec, [&r] { return std::make_unique<ReferenceLoopController>(r.design); }, options);
+  std::cout << requirements_table(runs, r.spec, "MIL with the firmware's pulses");
+  ASSERT_EQ(runs.size(), 27u);
+  for (const VerifiedRun& v : runs) {
+    EXPECT_FALSE(v.run.metrics.fell) << v.run.scenario << " @ " << v.run.corner;
+    EXPECT_EQ(v.run.metrics.lost_full_steps, 0) << v.run.scenario << " @ " << v.run.corner;
+  }
+  EXPECT_TRUE(all_passed(runs));
 }
 
 // The DC robot has no STEP pulses: the option leaves its run as it was.
