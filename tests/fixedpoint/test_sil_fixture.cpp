@@ -17,24 +17,6 @@ namespace {
 using namespace upright;
 using namespace upright::fixedpoint;
 
-// Resets to the given gain percentages (the runs reset the controller).
-class AtPercents final : public GeneratedController {
- public:
-  AtPercents(std::unique_ptr<GeneratedController> g, GainPercents p) : g_(std::move(g)), p_(p) {}
-  std::string robot() const override { return g_->robot(); }
-  void reset(int32_t bias) override {
-    g_->reset(bias);
-    g_->set_gain_percents(p_);
-  }
-  RawOutputs step(const ControllerInputs& in) override { return g_->step(in); }
-  RawState state() const override { return g_->state(); }
-  void set_gain_percents(const GainPercents& p) override { g_->set_gain_percents(p); }
-
- private:
-  std::unique_ptr<GeneratedController> g_;
-  GainPercents p_;
-};
-
 struct Fixture {
   test::Robot robot = test::robot_from(UPRIGHT_FIXTURE_SPEC, UPRIGHT_FIXTURE_DESIGN);
   FixedPointPlan plan = analyse(robot.spec, robot.design);
@@ -57,7 +39,7 @@ void expect_within_bounds(const Fixture& f, const GainPercents& p, size_t steps)
   const ControllerDesign scaled = with_gain_percents(f.robot.design, p, f.plan.max_gain_percent);
   auto generated = make_generated_controller(UPRIGHT_FIXTURE_ROBOT);
   ASSERT_NE(generated, nullptr);
-  AtPercents at(std::move(generated), p);
+  test::AtGainPercents at(std::move(generated), p);
   const SilOpenLoopReport report = run_sil_open_loop(f.plan, scaled, at, make_sil_runs(scaled, steps, 42));
   std::cout << report.text();
   EXPECT_EQ(report.steps, steps);

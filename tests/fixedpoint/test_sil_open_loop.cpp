@@ -109,23 +109,7 @@ void check_percents(const std::string& name, const GainPercents& p) {
   const ControllerDesign scaled = with_gain_percents(r.design, p, plan.max_gain_percent);
   auto generated = make_generated_controller(name);
   ASSERT_NE(generated, nullptr);
-  // set_gain_percents after each reset: the runs reset the controller.
-  class WithGains final : public GeneratedController {
-   public:
-    WithGains(std::unique_ptr<GeneratedController> g, GainPercents p) : g_(std::move(g)), p_(p) {}
-    std::string robot() const override { return g_->robot(); }
-    void reset(int32_t bias) override {
-      g_->reset(bias);
-      g_->set_gain_percents(p_);
-    }
-    RawOutputs step(const ControllerInputs& in) override { return g_->step(in); }
-    RawState state() const override { return g_->state(); }
-    void set_gain_percents(const GainPercents& p) override { g_->set_gain_percents(p); }
-
-   private:
-    std::unique_ptr<GeneratedController> g_;
-    GainPercents p_;
-  } with_gains(std::move(generated), p);
+  test::AtGainPercents with_gains(std::move(generated), p);
   const SilOpenLoopReport report = run_sil_open_loop(plan, scaled, with_gains, make_sil_runs(scaled, 40000, 7));
   std::cout << name << " at percents " << p.speed_kp << "/" << p.speed_ki << "/" << p.angle_kp << "/" << p.angle_ki << "/"
             << p.angle_kd << ":\n"
