@@ -29,7 +29,7 @@ gtest_discover_tests(fixedpoint_generated_atan_tests PROPERTIES LABELS unit)
 # generated at build time (no committed design reaches its code). Its tilt
 # range needs Q16, so the atan2 takes the template's other octant shift, and
 # budgets loosened to what that format allows (0.5 deg, 200 Hz) let the
-# generator narrow products to the half and narrow forms. Spec and design
+# generator narrow products to the half form. Spec and design
 # are the committed seed's with those four values replaced.
 set(_fixture slow-filter-robot)
 set(_fixture_dir ${CMAKE_CURRENT_BINARY_DIR}/${_fixture})

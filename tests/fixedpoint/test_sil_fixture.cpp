@@ -1,11 +1,12 @@
 // SIL open loop for the slow-filter fixture (tests/fixedpoint/CMakeLists.txt):
 // the seed robot with a 16 s filter time constant, generated at build time.
 // No committed design reaches the code it exercises: the tilt in Q16 (the
-// atan2's octant shift 16) and gain products in the half and narrow forms.
+// atan2's octant shift 16) and gain products in the half form.
 // Its generated code against the double reference, every output within the
 // bound its plan proves, at the default gains and at the settable edges.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "test_support.hpp"
@@ -21,17 +22,36 @@ struct Fixture {
   FixedPointPlan plan = analyse(robot.spec, robot.design);
 };
 
+// The half form is this fixture's alone; the narrow form is also the
+// committed dc robot's motor kd (its SIL tests run it).
+int forms_taken(const FixedPointPlan& plan, ProductForm form) {
+  int n = 0;
+  for (const Constant& c : plan.constants)
+    if (c.name.size() >= 5 && c.name.compare(c.name.size() - 4, 4, "Form") == 0) n += c.value == static_cast<int>(form);
+  return n;
+}
+
 TEST(SlowFilterFixture, TakesTheFormsNoCommittedDesignTakes) {
   const Fixture f;
   EXPECT_EQ(f.plan.signal("tilt").format.frac, 16);
-  int half = 0, narrow = 0;  // the k<Gain>Form constants
-  for (const Constant& c : f.plan.constants) {
-    if (c.name.size() < 5 || c.name.compare(c.name.size() - 4, 4, "Form") != 0) continue;
-    half += c.value == static_cast<int>(ProductForm::half);
-    narrow += c.value == static_cast<int>(ProductForm::narrow);
+  EXPECT_GE(forms_taken(f.plan, ProductForm::half), 1);
+  const test::Robot dc = test::robot("dc-encoder-robot");
+  EXPECT_GE(forms_taken(analyse(dc.spec, dc.design), ProductForm::narrow), 1);
+}
+
+// The budgets let the search narrow products, but not those an integrator
+// sums: their floor's bias would add up step after step (the speed
+// integral's term and increment, the angle integral's increment).
+TEST(SlowFilterFixture, KeepsWideTheProductsAnIntegratorSums) {
+  const Fixture f;
+  for (const char* name : {"TiltRateToWheel", "SpeedKi", "AngleKi"}) {
+    const std::string constant = std::string("k") + name + "Form";
+    const auto c = std::find_if(f.plan.constants.begin(), f.plan.constants.end(),
+                                [&](const Constant& k) { return k.name == constant; });
+    ASSERT_NE(c, f.plan.constants.end()) << constant;
+    EXPECT_EQ(c->value, static_cast<int>(ProductForm::wide)) << constant;
+    EXPECT_EQ(std::count(f.plan.narrowable_products.begin(), f.plan.narrowable_products.end(), name), 0) << name;
   }
-  EXPECT_GE(half, 1);
-  EXPECT_GE(narrow, 1);
 }
 
 void expect_within_bounds(const Fixture& f, const GainPercents& p, size_t steps) {

@@ -92,6 +92,18 @@ struct Val {
 // most 3 below exact) and mul16_hi (x int16 x k int32 / 2^16, the exact floor).
 enum class Mul { hi32, hi16 };
 
+// Whether a product has a k<name>Form and who picks it. The half and narrow
+// forms floor their input: a bias of up to 2^16 raw that a one-step bound
+// covers where it passes once, but that an integrator sums step after step
+// (the analysis syncs the integrators every step and does not see it; on a
+// dc robot it balanced at a speed 0.016 m/s off the reference's), so a
+// product in an integrator's increment, or in a term of its input, stays wide.
+enum class Form {
+  fixed,            // no form constant: the product is always what `kind` says
+  chosen,           // the narrowing search (narrowed_plan) picks wide, half or narrow
+  wide_integrated,  // always wide: it feeds an integrator
+};
+
 Val symmetric(const Format& f, double mag) {
   Val v;
   v.f = f;
@@ -130,16 +142,18 @@ class Analyser {
   // out = c x through mul_hi / mul16_hi and shift(., s): k = c_raw 2^(base + s).
   // A run-time gain is settable up to max_gain_percent of c; the range and
   // the error hold over that whole range (k rounded once more when scaled).
-  // A `narrowable` product of an int32 x is the template's product(x, k,
-  // k<name>Form) in the form forms_ gives it (wide by default): the half and
-  // narrow forms take floor(x / 2^16), an input lowered by less than 2^16 raw.
+  // A product with a form (Form::chosen or Form::wide_integrated) is the
+  // template's product(x, k, k<name>Form) of an int32 x, in the form forms_
+  // gives it (wide by default): the half and narrow forms take floor(x /
+  // 2^16), an input lowered by less than 2^16 raw.
   Val product(const std::string& name, Mul kind, const Val& x_in, double c, const Format& out, const std::string& what,
-              const std::string& runtime_field = "", bool narrowable = false) {
+              const std::string& runtime_field = "", Form choice = Form::fixed) {
     const bool runtime = !runtime_field.empty();
     const double gmax = runtime ? max_gain_percent / 100.0 : 1.0;
     ProductForm form = ProductForm::wide;
-    if (narrowable) {
-      if (kind != Mul::hi32) throw std::logic_error(name + ": only an int32 input's product is narrowable");
+    const bool has_form = choice != Form::fixed;
+    if (has_form && kind != Mul::hi32) throw std::logic_error(name + ": only an int32 input's product has a form");
+    if (choice == Form::chosen) {
       plan_.narrowable_products.push_back(name);
       const auto it = forms_.find(name);
       if (it != forms_.end()) form = it->second;
@@ -194,7 +208,7 @@ class Analyser {
         fmt::format("{:.9g} {}: {} -> {} ({} shifted by {})", c, what, x.f.unit_name, out.unit_name, how, s);
     add_constant("k" + name, "int32_t", k, runtime ? "default: " + comment : comment);
     add_constant("k" + name + "Shift", "int8_t", s, "");
-    if (narrowable)
+    if (has_form)
       add_constant("k" + name + "Form", "uint8_t", static_cast<int>(form),
                    form == ProductForm::wide   ? "kWideProduct: x k / 2^32"
                    : form == ProductForm::half ? "kHalfProduct: floor(x / 2^16) k / 2^16"
@@ -479,7 +493,7 @@ void Analyser::control_blocks() {
   } else {
     wheel = symmetric(wheel_, w_max);  // the set-point of the last step: a common state
   }
-  const Val tilt_w = product("TiltRateToWheel", Mul::hi32, tilt_rate_, 1.0, wheel_, "rad/s per rad/s", "", true);
+  const Val tilt_w = product("TiltRateToWheel", Mul::hi32, tilt_rate_, 1.0, wheel_, "rad/s per rad/s", "", Form::wide_integrated);
   Val cmd = speed_command_;
   cmd.f = wheel_;
   cmd.lo /= r;
@@ -500,12 +514,12 @@ void Analyser::control_blocks() {
   const Val integ_new = clamp(
       "TiltSetpointLimit",
       sum("speed_integral_sum", integ,
-          product("SpeedKi", Mul::hi32, speed_error, g.speed_ki * dt * r, setpoint_, "rad per wheel rad/s (ki dt r)", "speed_ki", true),
+          product("SpeedKi", Mul::hi32, speed_error, g.speed_ki * dt * r, setpoint_, "rad per wheel rad/s (ki dt r)", "speed_ki", Form::wide_integrated),
           +1),
       sp_limit, "rad");
   record("speed_integral", "speed_loop", "rad", integ_new, ErrorKind::one_step, true).is_state = true;
   const Val sp_sum =
-      sum("tilt_setpoint_sum", product("SpeedKp", Mul::hi32, speed_error, g.speed_kp * r, setpoint_, "rad per wheel rad/s (kp r)", "speed_kp", true), integ_new, +1);
+      sum("tilt_setpoint_sum", product("SpeedKp", Mul::hi32, speed_error, g.speed_kp * r, setpoint_, "rad per wheel rad/s (kp r)", "speed_kp", Form::chosen), integ_new, +1);
   const Val sp = clamp("TiltSetpoint", sp_sum, sp_limit, "rad", false);
   record("tilt_setpoint", "speed_loop", "rad", sp, ErrorKind::one_step, true).is_output = true;
 
@@ -526,14 +540,14 @@ void Analyser::control_blocks() {
   const Val aint_new =
       clamp("MaxWheelSpeed",
             sum("angle_integral_sum", aint,
-                product("AngleKi", Mul::hi32, tilt_error, g.angle_ki * dt, wheel_, "rad/s per rad (ki dt)", "angle_ki", true), +1),
+                product("AngleKi", Mul::hi32, tilt_error, g.angle_ki * dt, wheel_, "rad/s per rad (ki dt)", "angle_ki", Form::wide_integrated), +1),
             w_max, "rad/s");
   record("angle_integral", "angle_loop", "rad/s", aint_new, ErrorKind::one_step, true).is_state = true;
   const Val target_sum = sum(
       "wheel_target_sum",
-      sum("wheel_target_pi_sum", product("AngleKp", Mul::hi32, tilt_error, g.angle_kp, wheel_, "rad/s per rad", "angle_kp", true),
+      sum("wheel_target_pi_sum", product("AngleKp", Mul::hi32, tilt_error, g.angle_kp, wheel_, "rad/s per rad", "angle_kp", Form::chosen),
           aint_new, +1),
-      product("AngleKd", Mul::hi32, tilt_rate_, g.angle_kd, wheel_, "rad/s per rad/s", "angle_kd", true), +1);
+      product("AngleKd", Mul::hi32, tilt_rate_, g.angle_kd, wheel_, "rad/s per rad/s", "angle_kd", Form::chosen), +1);
   const Val target = clamp("WheelTarget", target_sum, w_max, "rad/s", false);
   record("wheel_target", "angle_loop", "rad/s", target, ErrorKind::one_step, true);
   // Slew: median(prev - m, target, prev + m), 1-Lipschitz in each argument
@@ -591,7 +605,7 @@ void Analyser::control_blocks() {
   record("motor_error_right", "motor_pid", "rad/s", merr, ErrorKind::one_step).is_state = true;
   const Val mint = symmetric(duty_, 1.0);
   const Val mint_new = clamp(
-      "FullDuty", sum("motor_integral_sum", mint, product("MotorKi", Mul::hi32, merr, g.motor_ki * dt, duty_, "duty per rad/s (ki dt)", "", true), +1), 1.0,
+      "FullDuty", sum("motor_integral_sum", mint, product("MotorKi", Mul::hi32, merr, g.motor_ki * dt, duty_, "duty per rad/s (ki dt)", "", Form::wide_integrated), +1), 1.0,
       "duty");
   record("motor_integral_left", "motor_pid", "1", mint_new, ErrorKind::one_step, true).is_state = true;
   record("motor_integral_right", "motor_pid", "1", mint_new, ErrorKind::one_step, true).is_state = true;
@@ -599,8 +613,8 @@ void Analyser::control_blocks() {
   const Val deriv = add(merr, last, -1);
   check_fits("motor_error_change", deriv);
   const Val duty_sum =
-      sum("duty_sum", sum("duty_pi_sum", product("MotorKp", Mul::hi32, merr, g.motor_kp, duty_, "duty per rad/s", "", true), mint_new, +1),
-          product("MotorKd", Mul::hi32, deriv, g.motor_kd / dt, duty_, "duty per rad/s change per step (kd / dt)", "", true), +1);
+      sum("duty_sum", sum("duty_pi_sum", product("MotorKp", Mul::hi32, merr, g.motor_kp, duty_, "duty per rad/s", "", Form::chosen), mint_new, +1),
+          product("MotorKd", Mul::hi32, deriv, g.motor_kd / dt, duty_, "duty per rad/s change per step (kd / dt)", "", Form::chosen), +1);
   const Val duty = clamp("Duty", duty_sum, 1.0, "duty", false);
   record("duty_left", "motor_pid", "1", duty, ErrorKind::one_step, true).is_output = true;
   record("duty_right", "motor_pid", "1", duty, ErrorKind::one_step, true).is_output = true;
