@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <iostream>
 
 #include "test_support.hpp"
@@ -69,6 +71,72 @@ TEST(SilClosedLoop, RecordedRunsCarryTheCalibratedBias) {
   EXPECT_EQ(runs[0].steps.size(), v.run.samples.size());
   EXPECT_EQ(runs[0].gyro_bias_q8, static_cast<int32_t>(std::lround(v.run.gyro_bias_lsb * 256)));
   EXPECT_EQ(runs[0].steps[0].speed_command_mm_s, 200);
+}
+
+// A stand-in for a chaotic limit cycle: the same amplitude, each noise seed
+// with its own phase and a frequency a few percent off.
+MilRun limit_cycle(double amplitude_rad, double frequency_hz, std::uint64_t seed) {
+  std::mt19937_64 engine(seed);
+  const double phase = std::uniform_real_distribution<double>(0.0, 2 * pi)(engine);
+  const double frequency = frequency_hz * (1 + std::uniform_real_distribution<double>(-0.05, 0.05)(engine));
+  MilRun run;
+  run.period_s = 1e-3;
+  for (int k = 0; k < 6000; ++k) {
+    MilSample s;
+    s.time_s = k * run.period_s;
+    s.tilt_rad = amplitude_rad * std::sin(phase + 2 * pi * frequency * s.time_s);
+    run.samples.push_back(s);
+  }
+  return run;
+}
+
+std::vector<MilRun> limit_cycle_seeds(double amplitude_rad, int count) {
+  std::vector<MilRun> seeds;
+  for (int k = 0; k < count; ++k) seeds.push_back(limit_cycle(amplitude_rad, 2.0, 100 + k));
+  return seeds;
+}
+
+TEST(SilAgainstNoiseSeeds, OneMoreRealisationOfTheLimitCycleIsWithinTolerance) {
+  const double amplitude = 1.0 * pi / 180, tolerance = 0.2 * pi / 180;
+  const std::vector<MilRun> seeds = limit_cycle_seeds(amplitude, 1 + kMilNoiseSeeds);
+  for (std::uint64_t seed = 200; seed < 210; ++seed) {
+    const TiltComparison c = compare_with_noise_seeds(limit_cycle(amplitude, 2.0, seed), seeds, tolerance);
+    EXPECT_TRUE(c.ill_posed);
+    EXPECT_GT(c.max_difference_rad, 4 * tolerance) << "the realisations should part sample by sample";
+    EXPECT_TRUE(c.within(tolerance)) << envelope_note(c);
+  }
+}
+
+TEST(SilAgainstNoiseSeeds, ALargerLimitCycleIsOutsideTolerance) {
+  const double amplitude = 1.0 * pi / 180, tolerance = 0.2 * pi / 180;
+  const std::vector<MilRun> seeds = limit_cycle_seeds(amplitude, 1 + kMilNoiseSeeds);
+  const TiltComparison c = compare_with_noise_seeds(limit_cycle(1.5 * amplitude, 2.0, 200), seeds, tolerance);
+  std::cout << "1.5 x the amplitude: " << envelope_note(c) << '\n';
+  EXPECT_TRUE(c.ill_posed);
+  EXPECT_NEAR(c.window_s, 1.0, 0.2) << "two periods of the 2 Hz cycle";
+  EXPECT_FALSE(c.within(tolerance)) << envelope_note(c);
+  EXPECT_GT(c.excess_rad(), 0.3 * amplitude);
+}
+
+TEST(SilAgainstNoiseSeeds, AnOffsetLimitCycleIsOutsideTolerance) {
+  const double amplitude = 1.0 * pi / 180, tolerance = 0.2 * pi / 180;
+  const std::vector<MilRun> seeds = limit_cycle_seeds(amplitude, 1 + kMilNoiseSeeds);
+  MilRun sil = limit_cycle(amplitude, 2.0, 200);
+  for (MilSample& s : sil.samples) s.tilt_rad += 0.4 * amplitude;
+  const TiltComparison c = compare_with_noise_seeds(sil, seeds, tolerance);
+  std::cout << "offset by 0.4 x the amplitude: " << envelope_note(c) << '\n';
+  EXPECT_FALSE(c.within(tolerance)) << envelope_note(c);
+}
+
+TEST(SilAgainstNoiseSeeds, SeedsThatAgreeKeepTheSampleBySampleComparison) {
+  const double tolerance = 0.2 * pi / 180;
+  const std::vector<MilRun> seeds(3, limit_cycle(1.0 * pi / 180, 2.0, 100));
+  MilRun sil = seeds.front();
+  for (MilSample& s : sil.samples) s.tilt_rad += 0.3 * pi / 180;
+  const TiltComparison c = compare_with_noise_seeds(sil, seeds, tolerance);
+  EXPECT_FALSE(c.ill_posed);
+  EXPECT_NEAR(c.excess_rad(), 0.3 * pi / 180, 1e-12);
+  EXPECT_FALSE(c.within(tolerance));
 }
 
 }  // namespace

@@ -115,7 +115,7 @@ void record_torques(const Plant& plant, const RobotSpec& spec, const ControllerO
       const DcMotorLaw law = DcMotorLaw::from_spec(spec.actuator);
       const double duty = applied.motors_enabled ? (w == 0 ? applied.duty_left : applied.duty_right) : 0.0;
       s.motor_torque_N_m[w] = law.torque_N_m(duty, speed, false);
-      s.available_torque_N_m[w] = std::fabs(law.torque_N_m(s.motor_torque_N_m[w] < 0 ? -1.0 : 1.0, speed, false));
+      s.available_torque_N_m[w] = law.available_torque_N_m(s.motor_torque_N_m[w], speed);
     }
   }
 }

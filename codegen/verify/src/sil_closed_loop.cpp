@@ -63,20 +63,57 @@ SilAgainstMil compare_with_mil(const std::vector<VerifiedRun>& mil, const std::v
   return out;
 }
 
-namespace {
-
-// SIL's largest excursion outside the envelope of MIL runs, over the samples all share.
-double outside_envelope(const MilRun& sil, const std::vector<MilRun>& mil) {
-  size_t n = sil.samples.size();
-  for (const MilRun& m : mil) n = std::min(n, m.samples.size());
+double outside_envelope(const MilRun& run, const std::vector<MilRun>& envelope, size_t window_samples) {
+  size_t n = run.samples.size();
+  for (const MilRun& m : envelope) n = std::min(n, m.samples.size());
+  const size_t w = std::max<size_t>(1, window_samples);
   double outside = 0;
-  for (size_t k = 0; k < n; ++k) {
-    double lo = mil.front().samples[k].tilt_rad, hi = lo;
-    for (const MilRun& m : mil) lo = std::min(lo, m.samples[k].tilt_rad), hi = std::max(hi, m.samples[k].tilt_rad);
-    const double x = sil.samples[k].tilt_rad;
-    outside = std::max({outside, x - hi, lo - x});
+  for (size_t start = 0; start < n; start += w) {
+    const size_t end = std::min(n, start + w);
+    auto extent = [&](const MilRun& r) {
+      double lo = r.samples[start].tilt_rad, hi = lo;
+      for (size_t k = start; k < end; ++k) lo = std::min(lo, r.samples[k].tilt_rad), hi = std::max(hi, r.samples[k].tilt_rad);
+      return std::pair{lo, hi};
+    };
+    auto [lo, hi] = extent(envelope.front());
+    for (const MilRun& m : envelope) {
+      const auto [l, h] = extent(m);
+      lo = std::min(lo, l), hi = std::max(hi, h);
+    }
+    const auto [x_lo, x_hi] = extent(run);
+    outside = std::max({outside, x_hi - hi, lo - x_lo});
   }
   return outside;
+}
+
+size_t limit_cycle_window_samples(const MilRun& run) {
+  const size_t n = run.samples.size(), half = n / 2;
+  if (n < 4) return 1;
+  double mean = 0;
+  for (size_t k = half; k < n; ++k) mean += run.samples[k].tilt_rad;
+  mean /= static_cast<double>(n - half);
+  int crossings = 0;
+  for (size_t k = half + 1; k < n; ++k)
+    crossings += (run.samples[k - 1].tilt_rad - mean) * (run.samples[k].tilt_rad - mean) < 0;
+  const size_t third = std::max<size_t>(1, n / 3);
+  if (crossings < 2) return third;
+  const double period_samples = 2.0 * static_cast<double>(n - half) / crossings;
+  const size_t least = static_cast<size_t>(std::ceil(kShortestCycleWindow_s / run.period_s));
+  return std::clamp(static_cast<size_t>(std::ceil(2 * period_samples)), std::min(least, third), third);
+}
+
+namespace {
+
+// The largest excursion of one of the runs outside the envelope of the others.
+double largest_leave_one_out(const std::vector<MilRun>& runs, size_t window_samples) {
+  double worst = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    std::vector<MilRun> others;
+    for (size_t j = 0; j < runs.size(); ++j)
+      if (j != i) others.push_back(runs[j]);
+    worst = std::max(worst, outside_envelope(runs[i], others, window_samples));
+  }
+  return worst;
 }
 
 const Scenario& scenario_named(const RobotSpec& spec, const std::string& name) {
@@ -86,6 +123,20 @@ const Scenario& scenario_named(const RobotSpec& spec, const std::string& name) {
 }
 
 }  // namespace
+
+TiltComparison compare_with_noise_seeds(const MilRun& sil, const std::vector<MilRun>& seeds, double tolerance_rad) {
+  TiltComparison c = compare_tilt(seeds.front(), sil);
+  for (size_t k = 1; k < seeds.size(); ++k)
+    c.noise_spread_rad = std::max(c.noise_spread_rad, compare_tilt(seeds.front(), seeds[k]).max_difference_rad);
+  c.ill_posed = c.noise_spread_rad > tolerance_rad;
+  if (c.ill_posed) {
+    const size_t window = limit_cycle_window_samples(seeds.front());
+    c.window_s = static_cast<double>(window) * seeds.front().period_s;
+    c.outside_envelope_rad = outside_envelope(sil, seeds, window);
+    c.mil_outside_others_rad = largest_leave_one_out(seeds, window);
+  }
+  return c;
+}
 
 SilAgainstMil compare_with_mil(const RobotSpec& spec, const std::vector<VerifiedRun>& mil,
                                const std::vector<VerifiedRun>& sil, const ControllerFactory& reference,
@@ -97,20 +148,18 @@ SilAgainstMil compare_with_mil(const RobotSpec& spec, const std::vector<Verified
   out.worst_rad = 0;
   for (size_t i = 0; i < out.runs.size(); ++i) {
     TiltComparison& c = out.runs[i];
-    if (!c.within(tolerance)) {
-      const auto corner = std::find_if(corners.begin(), corners.end(),
-                                       [&](const Corner& k) { return k.name == mil[i].run.corner; });
+    const auto corner = std::find_if(corners.begin(), corners.end(),
+                                     [&](const Corner& k) { return k.name == mil[i].run.corner; });
+    if (!c.within(tolerance) && corner != corners.end()) {
       std::vector<MilRun> seeds = {mil[i].run};
-      for (int k = 1; k <= kMilNoiseSeeds && corner != corners.end(); ++k) {
+      for (int k = 1; k <= kMilNoiseSeeds; ++k) {
         MilOptions o = options;
         o.sensor_seed = options.sensor_seed + 1000 * k;
         seeds.push_back(run_mil(corner->spec, scenario_named(spec, mil[i].run.scenario), *reference(), o, corner->name));
-        c.noise_spread_rad = std::max(c.noise_spread_rad, compare_tilt(mil[i].run, seeds.back()).max_difference_rad);
       }
-      c.ill_posed = c.noise_spread_rad > tolerance;
-      if (c.ill_posed) c.outside_envelope_rad = outside_envelope(sil[i].run, seeds);
+      c = compare_with_noise_seeds(sil[i].run, seeds, tolerance);
     }
-    out.worst_rad = std::max(out.worst_rad, c.ill_posed ? c.outside_envelope_rad : c.max_difference_rad);
+    out.worst_rad = std::max(out.worst_rad, c.excess_rad());
     out.within = out.within && c.within(tolerance);
   }
   return out;
@@ -118,8 +167,10 @@ SilAgainstMil compare_with_mil(const RobotSpec& spec, const std::vector<Verified
 
 std::string envelope_note(const TiltComparison& c) {
   if (!c.ill_posed) return "";
-  return fmt::format("MIL's noise seeds part by {:.3f} deg; SIL {:.4f} deg outside their envelope",
-                     c.noise_spread_rad * 180 / pi, c.outside_envelope_rad * 180 / pi);
+  return fmt::format("MIL's noise seeds part by {:.3f} deg; over {:.2f} s windows one leaves the others' envelope "
+                     "by {:.4f} deg, SIL leaves theirs by {:.4f} deg",
+                     c.noise_spread_rad * 180 / pi, c.window_s, c.mil_outside_others_rad * 180 / pi,
+                     c.outside_envelope_rad * 180 / pi);
 }
 
 }  // namespace upright::verify
