@@ -66,6 +66,10 @@ double DcMotorLaw::back_emf_damping_N_m_s_per_rad() const {
   return k * k / winding_resistance_ohm;
 }
 
+double DcMotorLaw::available_torque_N_m(double torque_N_m, double wheel_speed_rad_s) const {
+  return std::fabs(this->torque_N_m(torque_N_m < 0 ? -1.0 : 1.0, wheel_speed_rad_s, false));
+}
+
 double DcMotorLaw::torque_N_m(double duty, double wheel_speed_rad_s, bool with_friction) const {
   const double clamped_duty = std::clamp(duty, -1.0, 1.0);
   double torque = torque_per_duty_N_m() * clamped_duty - back_emf_damping_N_m_s_per_rad() * wheel_speed_rad_s;

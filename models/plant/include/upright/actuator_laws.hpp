@@ -53,6 +53,9 @@ struct DcMotorLaw {
   // d(torque)/d(duty) and d(torque)/d(wheel speed) of the friction-free law.
   double torque_per_duty_N_m() const;
   double back_emf_damping_N_m_s_per_rad() const;
+  // The most the friction-free law gives in the direction of `torque_N_m`
+  // at this speed: full duty that way, less the back-EMF.
+  double available_torque_N_m(double torque_N_m, double wheel_speed_rad_s) const;
 };
 
 }  // namespace upright
