@@ -46,6 +46,13 @@ if(NOT GTest_FOUND)
   upright_missing("GoogleTest" libgtest-dev)
 endif()
 
+# The tuner evaluates its robustness corners and random starts on every core
+# (OpenMP: GCC's own, libgomp, comes with g++).
+find_package(OpenMP QUIET COMPONENTS CXX)
+if(NOT OpenMP_CXX_FOUND)
+  upright_missing("OpenMP for C++ (libgomp)" libgomp1)
+endif()
+
 find_package(OpenSSL QUIET COMPONENTS Crypto)
 if(NOT OpenSSL_FOUND)
   upright_missing("OpenSSL libcrypto (SHA-256 of specs and generated files)" libssl-dev)

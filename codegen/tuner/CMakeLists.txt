@@ -6,4 +6,4 @@ add_library(upright_tuner
   src/achievable.cpp)
 target_include_directories(upright_tuner PUBLIC include)
 target_link_libraries(upright_tuner PUBLIC upright_spec upright_controller upright_plant upright_sensors Eigen3::Eigen
-  PRIVATE upright_fixedpoint PkgConfig::IPOPT fmt::fmt)
+  PRIVATE upright_fixedpoint PkgConfig::IPOPT fmt::fmt OpenMP::OpenMP_CXX)

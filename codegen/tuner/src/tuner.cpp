@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <optional>
 #include <map>
 #include <ostream>
 #include <random>
@@ -108,10 +110,19 @@ std::vector<CascadeGains> starting_points(const TuningProblem& problem, int coun
   const auto& scenarios = spec.requirements.scenarios;
   std::vector<SimulationCase> cases;
   for (const Scenario& sc : scenarios) cases.push_back({&sc, 0.0});
-  for (int trial = 0, trials = random_trials(spec); trial < trials; ++trial) {
+  // The draws in order, then each trial on any core; kept in draw order.
+  const int trials = random_trials(spec);
+  std::vector<CascadeGains> drawn;
+  for (int trial = 0; trial < trials; ++trial) {
     for (size_t i = 0; i < params.size(); ++i)
       x[i] = std::log(params[i].lo) + unit() * (std::log(params[i].hi) - std::log(params[i].lo));
-    const CascadeGains g = gains_of(params, x.data(), base);
+    drawn.push_back(gains_of(params, x.data(), base));
+  }
+  std::vector<std::optional<Screened>> screened_trials(drawn.size());
+  std::vector<std::exception_ptr> failures(drawn.size());  // an exception may not leave an OpenMP loop
+#pragma omp parallel for schedule(dynamic, 64)
+  for (size_t t = 0; t < drawn.size(); ++t) try {
+    const CascadeGains& g = drawn[t];
     const ClosedLoop loop(problem.plants().front(), make_controller_design(spec, g));
     if (loop.spectral_radius() >= 1.0) continue;
     const std::vector<ResponseMetrics> results = loop.simulate_metrics(cases, spec);
@@ -122,8 +133,14 @@ std::vector<CascadeGains> starting_points(const TuningProblem& problem, int coun
       exits.push_back(results[i].soft_exit_s);
     }
     c.settling_s = soft_exit_max_s(exits);
-    if (std::isfinite(c.itae) && std::isfinite(c.settling_s)) stable.push_back(c);
+    if (std::isfinite(c.itae) && std::isfinite(c.settling_s)) screened_trials[t] = c;
+  } catch (...) {
+    failures[t] = std::current_exception();
   }
+  for (const std::exception_ptr& f : failures)
+    if (f) std::rethrow_exception(f);
+  for (const auto& c : screened_trials)
+    if (c) stable.push_back(*c);
   // The screens' best, each candidate once (a stable sort keeps the order
   // deterministic). The dc robot is tuned for ITAE alone (settles_by_objective).
   std::vector<const Screened*> screened;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include "upright/actuator_laws.hpp"
 #include "upright/controller_design.hpp"
@@ -83,17 +84,20 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
   std::vector<double> nominal_exits;
   double peak_wheel = 0, peak_accel = 0, peak_setpoint = 0, torque_ratio = 0, overshoot = 0;
   std::string wheel_at, accel_at, setpoint_at, torque_at, overshoot_at;
-  for (const LoopPlant& plant : plants_) {
-    const bool nominal = &plant == &plants_.front();
-    const ClosedLoop loop(plant, design);
-    const double rho = loop.spectral_radius();
-    e.metrics.max_spectral_radius = std::max(e.metrics.max_spectral_radius, rho);
-    add(e.constraints, fmt::format("spectral_radius[{}]", plant.corner), (rho - req.max_spectral_radius) * 100,
-        fmt::format("spectral radius {:.5f}, allowed {:.5f}", rho, req.max_spectral_radius));
-    // A scenario released from a tilt runs twice, with the filter seeded
-    // kSeedErrorSigmas of accelerometer noise above and below the reading:
-    // the requirements hold for both, the objective takes their mean.
-    const double seed_error = kSeedErrorSigmas * plant.accel_tilt_noise_rad;
+  // Each corner's loop on its own core (no shared state); summed in corner order below.
+  struct CornerRun {
+    double spectral_radius = 0;
+    std::vector<ResponseMetrics> results;
+  };
+  std::vector<CornerRun> runs(plants_.size());
+  std::vector<std::exception_ptr> failures(plants_.size());  // an exception may not leave an OpenMP loop
+  // A scenario released from a tilt runs twice, with the filter seeded
+  // kSeedErrorSigmas of accelerometer noise above and below the reading:
+  // the requirements hold for both, the objective takes their mean.
+#pragma omp parallel for schedule(dynamic)
+  for (size_t i = 0; i < plants_.size(); ++i) try {
+    const ClosedLoop loop(plants_[i], design);
+    const double seed_error = kSeedErrorSigmas * plants_[i].accel_tilt_noise_rad;
     std::vector<SimulationCase> cases;
     for (const Scenario& sc : req.scenarios) {
       if (sc.starts_balanced()) {
@@ -103,7 +107,20 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
         cases.push_back({&sc, -seed_error});
       }
     }
-    const std::vector<ResponseMetrics> results = loop.simulate_metrics(cases, spec_);
+    runs[i] = {loop.spectral_radius(), loop.simulate_metrics(cases, spec_)};
+  } catch (...) {
+    failures[i] = std::current_exception();
+  }
+  for (const std::exception_ptr& f : failures)
+    if (f) std::rethrow_exception(f);
+  for (size_t i = 0; i < plants_.size(); ++i) {
+    const LoopPlant& plant = plants_[i];
+    const bool nominal = i == 0;
+    const double rho = runs[i].spectral_radius;
+    e.metrics.max_spectral_radius = std::max(e.metrics.max_spectral_radius, rho);
+    add(e.constraints, fmt::format("spectral_radius[{}]", plant.corner), (rho - req.max_spectral_radius) * 100,
+        fmt::format("spectral radius {:.5f}, allowed {:.5f}", rho, req.max_spectral_radius));
+    const std::vector<ResponseMetrics>& results = runs[i].results;
     size_t next_case = 0;
     for (const Scenario& sc : req.scenarios) {
       ResponseMetrics m = results[next_case++];
