@@ -80,6 +80,27 @@ target_compile_definitions(upright_pil_faults_slow_arming_tests PRIVATE
   UPRIGHT_SEED_FIRMWARE_CONFIG="${_seed_build}/config/upright_firmware_config.hpp")
 gtest_discover_tests(upright_pil_faults_slow_arming_tests PROPERTIES LABELS "fault" TIMEOUT 120)
 
+# The cycle figures of the spec loader's interrupt-load check
+# (upright/firmware_cycles.hpp), measured on the DC robot's firmware: its
+# encoder-edge interrupt and its control step. The ELF is built like the
+# seed's, from models/dc-encoder-robot.yaml and the committed
+# generated/dc-encoder-robot.
+set(_dc_build ${CMAKE_CURRENT_BINARY_DIR}/avr/dc-encoder-robot)
+set(_dc_elf ${_dc_build}/cmake/upright_firmware.elf)
+add_custom_target(upright_pil_dc_firmware
+  COMMAND $<TARGET_FILE:upright> build ${PROJECT_SOURCE_DIR}/models/dc-encoder-robot.yaml --build-dir ${_dc_build}
+  BYPRODUCTS ${_dc_elf}
+  COMMENT "upright build: dc-encoder-robot firmware for the PIL interrupt-cycle tests"
+  VERBATIM)
+add_dependencies(upright_pil_dc_firmware upright)
+add_executable(upright_pil_interrupt_cycles_tests test_pil_interrupt_cycles.cpp)
+add_dependencies(upright_pil_interrupt_cycles_tests upright_pil_dc_firmware)
+target_link_libraries(upright_pil_interrupt_cycles_tests PRIVATE upright_board upright_spec GTest::gtest_main)
+target_compile_definitions(upright_pil_interrupt_cycles_tests PRIVATE
+  UPRIGHT_DC_SPEC="${PROJECT_SOURCE_DIR}/models/dc-encoder-robot.yaml"
+  UPRIGHT_DC_FIRMWARE="${_dc_elf}")
+gtest_discover_tests(upright_pil_interrupt_cycles_tests PROPERTIES LABELS "pil" TIMEOUT 120)
+
 # The command as the issue states it, for both robots: the firmware balances
 # from 10 deg after a held start (exit status 1 when it falls or does not settle).
 foreach(_robot seed-robot dc-encoder-robot)
