@@ -31,8 +31,10 @@ constexpr int kScaleBisections = 3;
 // settling reached 4.08 s of 4 s, and a copy asking 4.1 s did not tune).
 constexpr double kRelaxationMargin = 0.1, kRelaxationMarginOfValue = 0.05;
 // The analysis's tunes (loosened requirements, scaled scenarios, what-ifs):
-// fewer starts and iterations than `upright tune`.
-constexpr int kWhatIfStarts = 2, kWhatIfIterations = 20;
+// fewer starts and iterations than `upright tune`, and a polish that stops
+// once feasible after a budget (the dc tuning's polishes to the end: 722
+// evaluations on heavy-37d, most of a tune's time).
+constexpr int kWhatIfStarts = 2, kWhatIfIterations = 20, kWhatIfPolish = 100;
 // Copies tuned at most, one per candidate relaxation.
 constexpr size_t kCopyTunes = 2;
 
@@ -138,7 +140,8 @@ class Analysis {
   void what_ifs(Achievable& a);
   WhatIf what_if(const std::string& lever, const std::string& setting, const std::vector<SpecValueEdit>& edits);
   void progress(const std::string& line) const {
-    if (options_.progress) fmt::print(*options_.progress, "achievable: {}\n", line);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+    if (options_.progress) fmt::print(*options_.progress, "achievable [{:.0f} s]: {}\n", elapsed, line);
   }
 
   const RobotSpec& spec_;
@@ -150,6 +153,7 @@ class Analysis {
   const std::vector<MetricRequirement> metrics_ = metric_requirements();  // the first entries of the table
   std::vector<double> relative_changes_;  // per requirement: the relaxation's size (inf: not reachable)
   CascadeGains last_gains_;               // tightest()'s design
+  const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
 // A violated requirement: a tune with it loosened meets the rest, then the
@@ -202,6 +206,7 @@ TuneResult Analysis::quick_tune(const RobotSpec& spec) const {
   TuneOptions o;
   o.starts = kWhatIfStarts;
   o.max_iterations = kWhatIfIterations;
+  o.polish_once_feasible = kWhatIfPolish;
   return tune(spec, o);
 }
 
@@ -367,13 +372,16 @@ bool Analysis::involved(const Scenario& sc) const {
 }
 
 Achievable Analysis::run() {
-  const auto started = std::chrono::steady_clock::now();
   Achievable a;
   for (const MetricRequirement& r : metrics_) {
     a.requirements.push_back(reach(r));
     const RequirementReach& x = a.requirements.back();
     const double span = r.key == std::string("max_spectral_radius") ? 1 - x.spec_value : std::fabs(x.spec_value);
-    relative_changes_.push_back(x.is_reachable && x.violated ? std::fabs(x.reachable - x.spec_value) / span : INFINITY);
+    // Only a looser value is a relaxation: a search that tightens a violated
+    // requirement past the spec's value found the failed design's misses elsewhere.
+    const bool looser = r.larger_is_looser ? x.reachable > x.spec_value : x.reachable < x.spec_value;
+    relative_changes_.push_back(x.is_reachable && x.violated && looser ? std::fabs(x.reachable - x.spec_value) / span
+                                                                       : INFINITY);
     progress(fmt::format("{}: spec {:g}, {}", x.key_path, x.spec_value,
                          x.is_reachable ? fmt::format("reachable {:.4g}", x.reachable) : "not reachable: " + x.detail));
   }
@@ -400,7 +408,7 @@ Achievable Analysis::run() {
   }
   propose_copy(a);
   if (options_.what_ifs) what_ifs(a);
-  a.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  a.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
   return a;
 }
 

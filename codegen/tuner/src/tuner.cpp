@@ -330,9 +330,10 @@ double merit(const DesignEvaluation& e) {
 // robot its full search took 411 evaluations, 4 s of CPU, and broke the 10 s
 // goal (settling 1.519 s on the linear model, 1.528 s after 150). The ITAE
 // tuning polishes to the end.
-CascadeGains polish(const TuningProblem& problem, CascadeGains gains, int& evaluations) {
+CascadeGains polish(const TuningProblem& problem, CascadeGains gains, int once_feasible, int& evaluations) {
   CompassBudget budget;
   if (settles_by_objective(problem.spec())) budget.once_feasible = kFeasiblePolishEvaluations;
+  if (once_feasible >= 0) budget.once_feasible = once_feasible;
   return compass_search(problem, gains, merit, budget, evaluations);
 }
 
@@ -414,7 +415,7 @@ TuneResult tune(const RobotSpec& spec, const TuneOptions& options) {
   if (any && options.max_iterations > screen) run(best.gains, options.max_iterations - screen, -1);
   if (!starts.empty()) {
     int evaluations = 0;
-    best.gains = polish(problem, best.gains, evaluations);
+    best.gains = polish(problem, best.gains, options.polish_once_feasible, evaluations);
     if (options.progress) fmt::print(*options.progress, "  polish: {} evaluations\n", evaluations);
     const DesignEvaluation e = problem.evaluate(best.gains);
     const ConstraintValue* worst = nullptr;

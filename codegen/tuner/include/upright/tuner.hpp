@@ -30,6 +30,9 @@ struct TuneOptions {
   // at most this many); the best of them then goes on up to this total.
   int max_iterations = 50;
   int starts = 4;                    // deterministic starting points from a random search
+  // Evaluations the compass search may spend once it holds a feasible design
+  // (-1: the tuner's own budget, settles_by_objective's 150 or none).
+  int polish_once_feasible = -1;
 };
 
 struct ConstraintValue {
