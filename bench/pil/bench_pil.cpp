@@ -47,24 +47,6 @@ void print(const char* what, const FunctionProfile& p) {
               (unsigned long long)p.min_cycles, p.mean_cycles, (unsigned long long)p.max_cycles);
 }
 
-// What a ground station sends: EZ-GUI's SET_RAW_RC every 100 ms (sticks
-// centred: the commands are parsed, scaled and fed to the controller) and a
-// round of telemetry requests.
-std::vector<UartBurst> ground_station(double seconds) {
-  std::vector<UartBurst> script;
-  const std::uint8_t polls[] = {101, 108, 102, 104, 105};  // STATUS ATTITUDE RAW_IMU MOTOR RC
-  for (double t = 0.05; t < seconds; t += 0.1) {
-    UartBurst b;
-    b.at_s = t;
-    b.bytes = msp_set_raw_rc({{1500, 1500, 1500, 1500, 1500, 1500, 1500, 1500}});
-    for (std::uint8_t c : polls) {
-      const std::vector<std::uint8_t> r = msp_request(c);
-      b.bytes.insert(b.bytes.end(), r.begin(), r.end());
-    }
-    script.push_back(b);
-  }
-  return script;
-}
 
 const double kPi = 3.14159265358979323846;
 
@@ -138,7 +120,7 @@ PilOptions loop_options(const RobotSpec& spec, double seconds, const std::vector
   for (char& c : ns) c = c == '-' ? '_' : c;
   PilOptions o;
   o.seconds = seconds;
-  o.uart = ground_station(o.seconds);
+  o.uart = ground_station_traffic(o.seconds);
   o.profile_functions = {ns + "::step", "upright::fw::robot_step", "__vector_11", "__vector_12", "__vector_24"};
   o.profile_functions.insert(o.profile_functions.end(), extra.begin(), extra.end());
   return o;

@@ -32,30 +32,13 @@ constexpr double kMaxMargin = 1.25;
 
 RobotSpec dc_spec() { return load_spec(UPRIGHT_DC_SPEC); }
 
-// EZ-GUI's traffic as bench/pil sends it: SET_RAW_RC every 100 ms (sticks
-// centred) with a round of telemetry requests (STATUS ATTITUDE RAW_IMU MOTOR RC).
-std::vector<UartBurst> ground_station(double seconds) {
-  std::vector<UartBurst> script;
-  const std::uint8_t polls[] = {101, 108, 102, 104, 105};
-  for (double t = 0.05; t < seconds; t += 0.1) {
-    UartBurst b;
-    b.at_s = t;
-    b.bytes = msp_set_raw_rc({{1500, 1500, 1500, 1500, 1500, 1500, 1500, 1500}});
-    for (std::uint8_t c : polls) {
-      const std::vector<std::uint8_t> r = msp_request(c);
-      b.bytes.insert(b.bytes.end(), r.begin(), r.end());
-    }
-    script.push_back(b);
-  }
-  return script;
-}
 
 // On the stand for `seconds` with the ground station talking, `functions` timed.
 PilOptions turning_wheels(double seconds, const std::vector<std::string>& functions) {
   PilOptions o;
   o.seconds = seconds;
   o.plant.mount = Mount::stand;
-  o.uart = ground_station(seconds);
+  o.uart = ground_station_traffic(seconds);
   o.profile_functions = functions;
   return o;
 }

@@ -304,6 +304,22 @@ SpecValueEdit relaxation(const RequirementReach& r) {
                       number_text(r.spec_value), number_text(value), r.reachable)};
 }
 
+// A relaxed settling time longer than a scenario: the scenario lengthened to
+// show it (the loader rejects a scenario shorter than the settling time).
+constexpr double kSettledShowing_s = 1.0;
+std::vector<SpecValueEdit> with_scenarios_long_enough(std::vector<SpecValueEdit> edits, const RobotSpec& spec) {
+  double settling = 0;
+  for (const SpecValueEdit& e : edits)
+    if (e.key_path == "requirements.settling_time_s") settling = std::stod(e.new_value);
+  const auto& scenarios = spec.requirements.scenarios;
+  for (size_t i = 0; i < scenarios.size(); ++i)
+    if (settling > 0 && scenarios[i].duration_s < settling + kSettledShowing_s)
+      edits.push_back({fmt::format("requirements.scenarios[{}].duration_s", i),
+                       number_text(std::ceil(settling + kSettledShowing_s)),
+                       "upright tune: long enough to show the relaxed settling time"});
+  return edits;
+}
+
 // Every requirement violated at the failed design, relaxed together to what
 // one search reaches with the rest held: for robots where no single
 // relaxation suffices (empty when the rest cannot be held either).
@@ -337,6 +353,7 @@ void Analysis::propose_copy(Achievable& a) {
   std::vector<std::vector<SpecValueEdit>> candidates;
   for (size_t i : order) candidates.push_back({relaxation(a.requirements[i])});
   candidates.push_back(joint_relaxation(a));
+  for (auto& c : candidates) c = with_scenarios_long_enough(c, spec_);
   size_t tunes = 0;
   for (size_t k = 0; k < candidates.size() && tunes < kCopyTunes; ++k) {
     if (candidates[k].empty()) continue;

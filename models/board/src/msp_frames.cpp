@@ -28,6 +28,22 @@ std::vector<std::uint8_t> msp_set_raw_rc(const std::array<std::uint16_t, 8>& cha
   return msp_request(kMspSetRawRc, payload);
 }
 
+std::vector<UartBurst> ground_station_traffic(double seconds) {
+  std::vector<UartBurst> script;
+  const std::uint8_t polls[] = {101, 108, 102, 104, 105};  // STATUS ATTITUDE RAW_IMU MOTOR RC
+  for (double t = 0.05; t < seconds; t += 0.1) {
+    UartBurst b;
+    b.at_s = t;
+    b.bytes = msp_set_raw_rc({{1500, 1500, 1500, 1500, 1500, 1500, 1500, 1500}});
+    for (std::uint8_t c : polls) {
+      const std::vector<std::uint8_t> r = msp_request(c);
+      b.bytes.insert(b.bytes.end(), r.begin(), r.end());
+    }
+    script.push_back(b);
+  }
+  return script;
+}
+
 bool MspReplyDecoder::feed(std::uint8_t byte, double time_s) {
   switch (state_) {
     case State::idle:

@@ -253,6 +253,10 @@ PilRun run_pil(const RobotSpec& spec, const std::string& elf_path, const PilOpti
 // MSP v1 (MultiWii Serial Protocol) framing, for scripts and for reading replies.
 std::vector<std::uint8_t> msp_request(std::uint8_t command, const std::vector<std::uint8_t>& payload = {});
 std::vector<std::uint8_t> msp_set_raw_rc(const std::array<std::uint16_t, 8>& channels);
+// What a ground station sends over `seconds`: EZ-GUI's SET_RAW_RC every 100 ms
+// from 0.05 s (sticks centred: the commands are parsed, scaled and fed to the
+// controller) with a round of telemetry requests (STATUS ATTITUDE RAW_IMU MOTOR RC).
+std::vector<UartBurst> ground_station_traffic(double seconds);
 
 // Feeds bytes one by one; completes MspReply frames ($M> and $M!).
 class MspReplyDecoder {
