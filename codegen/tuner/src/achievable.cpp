@@ -31,10 +31,12 @@ constexpr int kScaleBisections = 3;
 // settling reached 4.08 s of 4 s, and a copy asking 4.1 s did not tune).
 constexpr double kRelaxationMargin = 0.1, kRelaxationMarginOfValue = 0.05;
 // The analysis's tunes (loosened requirements, scaled scenarios, what-ifs):
-// fewer starts and iterations than `upright tune`, and a polish that stops
-// once feasible after a budget (the dc tuning's polishes to the end: 722
-// evaluations on heavy-37d, most of a tune's time).
-constexpr int kWhatIfStarts = 2, kWhatIfIterations = 20, kWhatIfPolish = 100;
+// fewer starts and iterations than `upright tune`, and a polish with a
+// budget: the dc tuning's polishes to the end (722 evaluations on
+// heavy-37d), and on a design it cannot make feasible the search halves its
+// steps four times more.
+constexpr int kWhatIfStarts = 2, kWhatIfIterations = 20;
+constexpr CompassBudget kWhatIfPolish{400, 100};
 // Copies tuned at most, one per candidate relaxation.
 constexpr size_t kCopyTunes = 2;
 
@@ -206,7 +208,7 @@ TuneResult Analysis::quick_tune(const RobotSpec& spec) const {
   TuneOptions o;
   o.starts = kWhatIfStarts;
   o.max_iterations = kWhatIfIterations;
-  o.polish_once_feasible = kWhatIfPolish;
+  o.polish = kWhatIfPolish;
   return tune(spec, o);
 }
 

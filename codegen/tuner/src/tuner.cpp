@@ -330,10 +330,11 @@ double merit(const DesignEvaluation& e) {
 // robot its full search took 411 evaluations, 4 s of CPU, and broke the 10 s
 // goal (settling 1.519 s on the linear model, 1.528 s after 150). The ITAE
 // tuning polishes to the end.
-CascadeGains polish(const TuningProblem& problem, CascadeGains gains, int once_feasible, int& evaluations) {
+CascadeGains polish(const TuningProblem& problem, CascadeGains gains, const std::optional<CompassBudget>& asked,
+                    int& evaluations) {
   CompassBudget budget;
   if (settles_by_objective(problem.spec())) budget.once_feasible = kFeasiblePolishEvaluations;
-  if (once_feasible >= 0) budget.once_feasible = once_feasible;
+  if (asked) budget = *asked;
   return compass_search(problem, gains, merit, budget, evaluations);
 }
 
@@ -383,6 +384,9 @@ TuneResult tune(const RobotSpec& spec, const TuneOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   const TuningProblem problem(spec);
   const std::vector<CascadeGains> starts = starting_points(problem, options.starts);
+  if (options.progress)
+    fmt::print(*options.progress, "  random search: {} trials, {} starts in {:.1f} s\n", random_trials(spec), starts.size(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   TuneResult best;
   double best_score = 1e300;
   int total_iterations = 0;
@@ -415,7 +419,7 @@ TuneResult tune(const RobotSpec& spec, const TuneOptions& options) {
   if (any && options.max_iterations > screen) run(best.gains, options.max_iterations - screen, -1);
   if (!starts.empty()) {
     int evaluations = 0;
-    best.gains = polish(problem, best.gains, options.polish_once_feasible, evaluations);
+    best.gains = polish(problem, best.gains, options.polish, evaluations);
     if (options.progress) fmt::print(*options.progress, "  polish: {} evaluations\n", evaluations);
     const DesignEvaluation e = problem.evaluate(best.gains);
     const ConstraintValue* worst = nullptr;

@@ -16,6 +16,7 @@
 #include <functional>
 #include <iosfwd>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,15 +25,19 @@
 
 namespace upright {
 
+struct CompassBudget {
+  int in_all = std::numeric_limits<int>::max();  // evaluations at most
+  int once_feasible = -1;                         // evaluations at most once the merit is below 1e6 (-1: no limit)
+};
+
 struct TuneOptions {
   std::ostream* progress = nullptr;  // iteration lines; null: quiet
   // Ipopt iterations in all: every start runs a short screen (10 iterations,
   // at most this many); the best of them then goes on up to this total.
   int max_iterations = 50;
   int starts = 4;                    // deterministic starting points from a random search
-  // Evaluations the compass search may spend once it holds a feasible design
-  // (-1: the tuner's own budget, settles_by_objective's 150 or none).
-  int polish_once_feasible = -1;
+  // The polish's budget (none: the tuner's own, upright::polish).
+  std::optional<CompassBudget> polish;
 };
 
 struct ConstraintValue {
@@ -86,10 +91,6 @@ double design_violation(const DesignEvaluation& e);
 // this small is well inside the headroom the limits already keep.
 inline constexpr double kFeasibilityTolerance = 1e-3;
 
-struct CompassBudget {
-  int in_all = std::numeric_limits<int>::max();  // evaluations at most
-  int once_feasible = -1;                         // evaluations at most once the merit is below 1e6 (-1: no limit)
-};
 // The tuner's gradient-free search over its gains (the polish after Ipopt),
 // from `start`, on any merit; counts its evaluations into `evaluations`.
 CascadeGains compass_search(const TuningProblem& problem, CascadeGains start, const DesignMerit& merit,
