@@ -1,8 +1,8 @@
 # The corpus (label corpus): every robot in models/corpus/ through `upright
 # all` from its spec alone (run_corpus_robot.cmake). A few minutes a robot.
 # CI (scripts/test.sh) runs the robots named here as well (label corpus_ci):
-# the corpus's fastest robot that passes, heavy-37d (about 2 min on 2 cores);
-# the whole corpus takes about 20 min on its own and three of its stepper
+# the corpus's fastest robot that passes, heavy-37d (86 s on 2 cores);
+# the whole corpus takes about 9 min on its own and three of its stepper
 # robots still fail (docs/FINDINGS.md).
 set(UPRIGHT_CORPUS_CI heavy-37d-robot)
 file(GLOB UPRIGHT_CORPUS_SPECS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/corpus/*.yaml)
