@@ -9,11 +9,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <exception>
-#include <optional>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <random>
+
+#include "parallel_for.hpp"
 
 namespace upright {
 
@@ -119,12 +120,10 @@ std::vector<CascadeGains> starting_points(const TuningProblem& problem, int coun
     drawn.push_back(gains_of(params, x.data(), base));
   }
   std::vector<std::optional<Screened>> screened_trials(drawn.size());
-  std::vector<std::exception_ptr> failures(drawn.size());  // an exception may not leave an OpenMP loop
-#pragma omp parallel for schedule(dynamic, 64)
-  for (size_t t = 0; t < drawn.size(); ++t) try {
+  parallel_for(drawn.size(), 64, [&](size_t t) {
     const CascadeGains& g = drawn[t];
     const ClosedLoop loop(problem.plants().front(), make_controller_design(spec, g));
-    if (loop.spectral_radius() >= 1.0) continue;
+    if (loop.spectral_radius() >= 1.0) return;
     const std::vector<ResponseMetrics> results = loop.simulate_metrics(cases, spec);
     Screened c{0, 0, g};
     std::vector<double> exits;
@@ -134,11 +133,7 @@ std::vector<CascadeGains> starting_points(const TuningProblem& problem, int coun
     }
     c.settling_s = soft_exit_max_s(exits);
     if (std::isfinite(c.itae) && std::isfinite(c.settling_s)) screened_trials[t] = c;
-  } catch (...) {
-    failures[t] = std::current_exception();
-  }
-  for (const std::exception_ptr& f : failures)
-    if (f) std::rethrow_exception(f);
+  });
   for (const auto& c : screened_trials)
     if (c) stable.push_back(*c);
   // The screens' best, each candidate once (a stable sort keeps the order

@@ -3,12 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 
 #include "upright/actuator_laws.hpp"
 #include "upright/controller_design.hpp"
 #include "upright/fixed_point_plan.hpp"
 #include "upright/tuner.hpp"
+
+#include "parallel_for.hpp"
 
 namespace upright {
 
@@ -90,12 +91,10 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
     std::vector<ResponseMetrics> results;
   };
   std::vector<CornerRun> runs(plants_.size());
-  std::vector<std::exception_ptr> failures(plants_.size());  // an exception may not leave an OpenMP loop
   // A scenario released from a tilt runs twice, with the filter seeded
   // kSeedErrorSigmas of accelerometer noise above and below the reading:
   // the requirements hold for both, the objective takes their mean.
-#pragma omp parallel for schedule(dynamic)
-  for (size_t i = 0; i < plants_.size(); ++i) try {
+  parallel_for(plants_.size(), 1, [&](size_t i) {
     const ClosedLoop loop(plants_[i], design);
     const double seed_error = kSeedErrorSigmas * plants_[i].accel_tilt_noise_rad;
     std::vector<SimulationCase> cases;
@@ -108,11 +107,7 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
       }
     }
     runs[i] = {loop.spectral_radius(), loop.simulate_metrics(cases, spec_)};
-  } catch (...) {
-    failures[i] = std::current_exception();
-  }
-  for (const std::exception_ptr& f : failures)
-    if (f) std::rethrow_exception(f);
+  });
   for (size_t i = 0; i < plants_.size(); ++i) {
     const LoopPlant& plant = plants_[i];
     const bool nominal = i == 0;
