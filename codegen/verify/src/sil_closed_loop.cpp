@@ -5,6 +5,8 @@
 #include <algorithm>
 
 #include <cmath>
+#include <cstdint>
+#include <utility>
 #include <stdexcept>
 
 namespace upright::verify {
@@ -63,27 +65,51 @@ SilAgainstMil compare_with_mil(const std::vector<VerifiedRun>& mil, const std::v
   return out;
 }
 
-double outside_envelope(const MilRun& run, const std::vector<MilRun>& envelope, size_t window_samples) {
-  size_t n = run.samples.size();
-  for (const MilRun& m : envelope) n = std::min(n, m.samples.size());
+namespace {
+
+// Each window's lowest and highest tilt of a run, over its first n samples.
+using Extents = std::vector<std::pair<double, double>>;
+Extents window_extents(const MilRun& r, size_t n, size_t window_samples) {
   const size_t w = std::max<size_t>(1, window_samples);
-  double outside = 0;
+  Extents out;
   for (size_t start = 0; start < n; start += w) {
-    const size_t end = std::min(n, start + w);
-    auto extent = [&](const MilRun& r) {
-      double lo = r.samples[start].tilt_rad, hi = lo;
-      for (size_t k = start; k < end; ++k) lo = std::min(lo, r.samples[k].tilt_rad), hi = std::max(hi, r.samples[k].tilt_rad);
-      return std::pair{lo, hi};
-    };
-    auto [lo, hi] = extent(envelope.front());
-    for (const MilRun& m : envelope) {
-      const auto [l, h] = extent(m);
-      lo = std::min(lo, l), hi = std::max(hi, h);
-    }
-    const auto [x_lo, x_hi] = extent(run);
-    outside = std::max({outside, x_hi - hi, lo - x_lo});
+    double lo = r.samples[start].tilt_rad, hi = lo;
+    for (size_t k = start; k < std::min(n, start + w); ++k)
+      lo = std::min(lo, r.samples[k].tilt_rad), hi = std::max(hi, r.samples[k].tilt_rad);
+    out.push_back({lo, hi});
+  }
+  return out;
+}
+
+// How far `run`'s extents leave those of the envelope's runs (all but `skip`).
+double outside_extents(const Extents& run, const std::vector<Extents>& envelope, size_t skip = SIZE_MAX) {
+  double outside = 0;
+  for (size_t k = 0; k < run.size(); ++k) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t j = 0; j < envelope.size(); ++j)
+      if (j != skip) lo = std::min(lo, envelope[j][k].first), hi = std::max(hi, envelope[j][k].second);
+    outside = std::max({outside, run[k].second - hi, lo - run[k].first});
   }
   return outside;
+}
+
+size_t shared_length(const MilRun& run, const std::vector<MilRun>& others) {
+  size_t n = run.samples.size();
+  for (const MilRun& m : others) n = std::min(n, m.samples.size());
+  return n;
+}
+
+std::vector<Extents> extents_of(const std::vector<MilRun>& runs, size_t n, size_t window_samples) {
+  std::vector<Extents> out;
+  for (const MilRun& m : runs) out.push_back(window_extents(m, n, window_samples));
+  return out;
+}
+
+}  // namespace
+
+double outside_envelope(const MilRun& run, const std::vector<MilRun>& envelope, size_t window_samples) {
+  const size_t n = shared_length(run, envelope);
+  return outside_extents(window_extents(run, n, window_samples), extents_of(envelope, n, window_samples));
 }
 
 size_t limit_cycle_window_samples(const MilRun& run) {
@@ -106,13 +132,9 @@ namespace {
 
 // The largest excursion of one of the runs outside the envelope of the others.
 double largest_leave_one_out(const std::vector<MilRun>& runs, size_t window_samples) {
+  const std::vector<Extents> extents = extents_of(runs, shared_length(runs.front(), runs), window_samples);
   double worst = 0;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    std::vector<MilRun> others;
-    for (size_t j = 0; j < runs.size(); ++j)
-      if (j != i) others.push_back(runs[j]);
-    worst = std::max(worst, outside_envelope(runs[i], others, window_samples));
-  }
+  for (size_t i = 0; i < runs.size(); ++i) worst = std::max(worst, outside_extents(extents[i], extents, i));
   return worst;
 }
 
