@@ -13,6 +13,7 @@
 #include "upright/design_file.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/tuner.hpp"
+#include "upright/verify.hpp"
 
 namespace upright::cli {
 
@@ -58,13 +59,14 @@ std::string find_achievable_values(const std::string& spec_path, const RobotSpec
                                    const std::string& generated_root, std::ostream* progress) {
   AchievableOptions o;
   o.progress = progress;
+  o.check_on_plant = verify::mil_measurement;
   const Achievable a = find_achievable(spec, read_file(spec_path), spec_path, failed, o);
   std::string out = fmt::format("what {} can meet (found in {:.1f} s):\n{}", spec.name, a.seconds, a.table());
   if (a.spec_text.empty()) return out;
   const std::string path = (std::filesystem::path(generated_root) / spec.name / "achievable.yaml").string();
   std::string header = fmt::format("# upright tune {}: the requirements cannot all be met; this copy relaxes\n"
                                    "# them to what the tuner reaches ({}).\n#\n",
-                                   spec_path, a.copy_feasible ? "its tune meets every requirement" : "its tune still fails");
+                                   spec_path, a.copy_feasible ? "its tune and MIL meet every requirement" : "it still fails");
   std::istringstream lines(a.table());
   for (std::string line; std::getline(lines, line);) header += "# " + line + "\n";
   write_file_atomically(path, header + "\n" + a.spec_text);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <vector>
 
 #include "upright/achievable.hpp"
 #include "upright/file_io.hpp"
@@ -42,6 +43,38 @@ TEST(Achievable, AnUnreachableSettlingTimeIsRelaxedToOneTheTunerMeets) {
     EXPECT_TRUE(violated) << e.key_path << " was met and is relaxed";
   }
   EXPECT_EQ(copy.requirements.min_phase_margin_rad, spec.requirements.min_phase_margin_rad);
+  EXPECT_TRUE(a.copy_feasible);
+}
+
+// A copy its tune meets but the plant does not (a stand-in for MIL whose
+// robot settles in 2.5 s whatever the design) is followed by copies relaxed
+// to what the plant measured, until one asks no less than the plant gives.
+TEST(Achievable, ACopyThePlantMissesIsRelaxedToWhatThePlantMeasured) {
+  const std::string text = edit_spec_text(read_file(std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml"),
+                                          {{"requirements.settling_time_s", "1.2", "asked too fast"}});
+  const RobotSpec spec = parse_spec(text, "fast-seed.yaml");
+  const TuneResult failed = tune(spec);
+  ASSERT_FALSE(failed.feasible);
+  AchievableOptions o;
+  o.what_ifs = false;
+  constexpr double kPlantSettles_s = 2.5;
+  std::vector<double> asked_s;
+  o.check_on_plant = [&asked_s](const RobotSpec& copy, const CascadeGains&) {
+    asked_s.push_back(copy.requirements.settling_time_s);
+    PlantMeasurement m;
+    m.worst_settling_s = kPlantSettles_s;
+    m.passed = copy.requirements.settling_time_s >= kPlantSettles_s;
+    if (!m.passed) m.failure = "settling";
+    return m;
+  };
+  const Achievable a = find_achievable(spec, text, "fast-seed.yaml", failed, o);
+  std::cout << a.table();
+  ASSERT_GE(asked_s.size(), 2u) << "the first copy asks less than the plant gives (" << asked_s.front() << " s)";
+  EXPECT_LT(asked_s.front(), kPlantSettles_s);
+  const RobotSpec copy = parse_spec(a.spec_text, "achievable.yaml");
+  EXPECT_GE(copy.requirements.settling_time_s, kPlantSettles_s) << "relaxed to what the plant measured";
+  EXPECT_LT(copy.requirements.settling_time_s, 1.2 * kPlantSettles_s) << "and not much beyond it";
+  EXPECT_EQ(copy.requirements.settling_time_s, asked_s.back());
   EXPECT_TRUE(a.copy_feasible);
 }
 

@@ -574,20 +574,32 @@ FaultCase push_beyond_recovery() {
 // can see — the robot then leans past the cut-off, and the fall cut-off
 // disables the motors before it reaches the floor, with fault 7; the loop
 // never misses a tick meanwhile. The board counts the lost steps from the
-// plant's rotor angle against the driver's position.
+// plant's rotor angle against the driver's position. A gently tuned robot
+// balancing at rest needs little torque and may stand on a tenth of it (a
+// relaxed copy of quarter-step-4s did), so the overloaded robot also takes
+// the largest push its requirements ask it to recover from at full torque
+// (half the capture-point bound when they ask none).
 constexpr double kOverloadCurrentFraction = 0.1;
+
+double overload_push_N_s(const RobotSpec& spec) {
+  const double required = largest_required_push_N_s(spec);
+  return required > 0 ? required : 0.5 * capture_push_N_s(spec);
+}
 
 FaultCase overload_lost_steps() {
   FaultCase fc;
   fc.name = "overload_lost_steps";
-  fc.fault = fmt::format("A4988 current limit at {:.0f} % of the spec's (the steppers' torque with it), on the floor",
+  fc.fault = fmt::format("A4988 current limit at {:.0f} % of the spec's (the steppers' torque with it), on the floor, "
+                         "and the largest push the requirements ask",
                          100 * kOverloadCurrentFraction);
   fc.expected = "steps lost (counted by the board), then the fall cut-off: motors off before the floor, fault 7, "
                 "the control loop at its rate throughout";
   fc.setup = [](const FaultContext& c) {
     PilSetup s{c.spec, PilOptions()};
     s.board_spec.actuator.stepper_driver.current_limit_A *= kOverloadCurrentFraction;
-    // Arms, loses steps, leans and falls: the push case's fall after the arming.
+    // Arms, is pushed, loses steps, leans and falls: the push case's fall after the arming.
+    s.options.push_at_s = fault_onset_s(c);
+    s.options.push_N_s = overload_push_N_s(c.spec);
     s.options.seconds = fault_onset_s(c) + fall_allowance_s(c.spec);
     s.options.stop_when_fallen = false;
     poll_status(s.options, 0.05, s.options.seconds);

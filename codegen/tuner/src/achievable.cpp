@@ -37,8 +37,11 @@ constexpr double kRelaxationMargin = 0.1, kRelaxationMarginOfValue = 0.05;
 // steps four times more.
 constexpr int kWhatIfStarts = 2, kWhatIfIterations = 20;
 constexpr CompassBudget kWhatIfPolish{400, 100};
-// Copies tuned at most, one per candidate relaxation.
-constexpr size_t kCopyTunes = 2;
+// The loosest spectral radius a relaxation asks (the loader wants it under 1).
+constexpr double kLoosestSpectralRadius = 0.99999;
+// Copies tuned at most: candidates, and the copies that follow what a failed
+// one reached (quarter-step-4s's joint copy took four).
+constexpr size_t kCopyTunes = 6;
 
 // A requirement the tuner checks as a constraint: the constraints of its
 // group (a name, or a prefix ending in '['), and the spec value at which a
@@ -75,7 +78,7 @@ std::vector<MetricRequirement> metric_requirements() {
        fraction_short, false, [](RobotSpec& s) { s.requirements.min_delay_margin_s = 0; }},
       {"max_spectral_radius", "spectral_radius[", [](const RobotSpec& s) { return s.requirements.max_spectral_radius; },
        [](double sv, double v) { return sv + v / 100; }, true,
-       [](RobotSpec& s) { s.requirements.max_spectral_radius = 0.99999; }},
+       [](RobotSpec& s) { s.requirements.max_spectral_radius = kLoosestSpectralRadius; }},
   };
 }
 
@@ -122,6 +125,26 @@ double round_looser(double x, bool larger_is_looser) {
 
 std::string number_text(double x) { return fmt::format("{:.6g}", x); }
 
+// A scenario's size: its initial tilt, push or speed step, and how to scale it.
+struct ScenarioSize {
+  size_t index;
+  std::string key_path;  // e.g. "requirements.scenarios[0].initial_tilt_deg"
+  double spec_value;     // in the key's unit
+  std::function<void(RobotSpec&, double)> scale;
+};
+
+ScenarioSize scenario_size(const RobotSpec& spec, size_t i) {
+  const Scenario& sc = spec.requirements.scenarios[i];
+  const std::string at = fmt::format("requirements.scenarios[{}].", i);
+  if (sc.initial_tilt_rad != 0)
+    return {i, at + "initial_tilt_deg", sc.initial_tilt_rad * 180 / pi,
+            [i](RobotSpec& s, double f) { s.requirements.scenarios[i].initial_tilt_rad *= f; }};
+  if (sc.push_N_s != 0)
+    return {i, at + "push_N_s", sc.push_N_s, [i](RobotSpec& s, double f) { s.requirements.scenarios[i].push_N_s *= f; }};
+  return {i, at + "speed_step_m_s", sc.speed_step_m_s,
+          [i](RobotSpec& s, double f) { s.requirements.scenarios[i].speed_step_m_s *= f; }};
+}
+
 class Analysis {
  public:
   Analysis(const RobotSpec& spec, const std::string& text, const std::string& file, const TuneResult& failed,
@@ -132,10 +155,17 @@ class Analysis {
 
  private:
   RequirementReach reach(const MetricRequirement& r);
-  RequirementReach reach_scale(const std::string& key_path, double spec_value, const std::function<void(RobotSpec&, double)>& scale);
+  RequirementReach reach_scale(const ScenarioSize& size);
   bool feasible_at(const RobotSpec& spec, std::string* binding) const;
   std::vector<SpecValueEdit> joint_relaxation(const Achievable& a);
-  std::optional<double> tightest(const std::vector<const MetricRequirement*>& loosened, std::string* binding);
+  std::vector<SpecValueEdit> followed(const std::vector<SpecValueEdit>& edits, const RobotSpec& copy,
+                                      const TuneResult& tuned) const;
+  std::vector<SpecValueEdit> followed(const std::vector<SpecValueEdit>& edits, const RobotSpec& copy,
+                                      const PlantMeasurement& measured) const;
+  bool accepted_on_plant(const RobotSpec& copy, const TuneResult& tuned, PlantMeasurement& measured) const;
+  std::optional<double> tightest(const RobotSpec& base, const std::vector<const MetricRequirement*>& loosened,
+                                 std::string* binding);
+  std::vector<ScenarioSize> involved_sizes() const;
   TuneResult quick_tune(const RobotSpec& spec) const;
   void propose_copy(Achievable& a);
   bool involved(const Scenario& sc) const;
@@ -155,6 +185,7 @@ class Analysis {
   const std::vector<MetricRequirement> metrics_ = metric_requirements();  // the first entries of the table
   std::vector<double> relative_changes_;  // per requirement: the relaxation's size (inf: not reachable)
   CascadeGains last_gains_;               // tightest()'s design
+  DesignEvaluation last_evaluation_;      // and its evaluation on tightest()'s base
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
@@ -169,18 +200,20 @@ RequirementReach Analysis::reach(const MetricRequirement& r) {
   out.reachable = out.spec_value;
   out.is_reachable = !out.violated;
   if (!out.violated) return out;
-  std::optional<double> inside = tightest({&r}, &out.detail);
+  std::optional<double> inside = tightest(spec_, {&r}, &out.detail);
   if (!inside) return out;
   out.is_reachable = true;
   out.reachable = r.needed(out.spec_value, *inside);
   return out;
 }
 
-// The tune with these requirements loosened, then the compass search on the
-// worst of them with the rest held; their worst constraint value on the
-// spec's limits, or nothing (binding: what the loosened tune could not meet).
-std::optional<double> Analysis::tightest(const std::vector<const MetricRequirement*>& loosened, std::string* binding) {
-  RobotSpec loose = spec_;
+// The tune of `base` with these requirements loosened, then the compass
+// search on the worst of them with the rest held; their worst constraint
+// value on base's limits, or nothing (binding: what the loosened tune could
+// not meet).
+std::optional<double> Analysis::tightest(const RobotSpec& base, const std::vector<const MetricRequirement*>& loosened,
+                                         std::string* binding) {
+  RobotSpec loose = base;
   std::vector<const char*> groups;
   for (const MetricRequirement* r : loosened) {
     r->loosen(loose);
@@ -194,9 +227,11 @@ std::optional<double> Analysis::tightest(const std::vector<const MetricRequireme
   int evaluations = 0;
   CompassBudget budget;
   budget.in_all = kReachEvaluations;
-  const CascadeGains gains = compass_search(problem_, t.gains, holding_the_others(groups), budget, evaluations);
+  const TuningProblem problem(base);
+  const CascadeGains gains = compass_search(problem, t.gains, holding_the_others(groups), budget, evaluations);
   last_gains_ = gains;
-  const Split s = split(problem_.evaluate(gains), groups);
+  last_evaluation_ = problem.evaluate(gains);
+  const Split s = split(last_evaluation_, groups);
   if (s.outside > kFeasibilityTolerance) {
     *binding = s.worst_outside;
     return std::nullopt;
@@ -220,29 +255,30 @@ bool Analysis::feasible_at(const RobotSpec& spec, std::string* binding) const {
 
 // A scenario's size scaled down: the largest fraction of the spec's value
 // (to 1/8) at which a tune meets every requirement.
-RequirementReach Analysis::reach_scale(const std::string& key_path, double spec_value,
-                                       const std::function<void(RobotSpec&, double)>& scale) {
+RequirementReach Analysis::reach_scale(const ScenarioSize& size) {
   RequirementReach out;
-  out.key_path = key_path;
-  out.spec_value = spec_value;
+  out.key_path = size.key_path;
+  out.spec_value = size.spec_value;
   out.violated = true;
   double feasible = 0, infeasible = 1;
   for (int i = 0; i < kScaleBisections; ++i) {
     const double f = 0.5 * (feasible + infeasible);
     RobotSpec s = spec_;
-    scale(s, f);
+    size.scale(s, f);
     (feasible_at(s, i == 0 ? &out.detail : nullptr) ? feasible : infeasible) = f;
   }
   if (feasible > 0) {
     out.is_reachable = true;
-    out.reachable = feasible * spec_value;
+    out.reachable = feasible * size.spec_value;
     out.detail.clear();
   }
   return out;
 }
 
 WhatIf Analysis::what_if(const std::string& lever, const std::string& setting, const std::vector<SpecValueEdit>& edits) {
-  WhatIf w{lever, setting};
+  WhatIf w;
+  w.lever = lever;
+  w.setting = setting;
   RobotSpec changed;
   try {
     changed = parse_spec(edit_spec_text(text_, edits), file_);
@@ -299,11 +335,22 @@ SpecValueEdit relaxation(const RequirementReach& r) {
                                      ? kRelaxationMarginOfValue * (1 - r.reachable)
                                      : kRelaxationMarginOfValue * std::fabs(r.reachable));
   const double wanted = r.reachable + direction * margin;
-  const double value = r.key_path == "requirements.max_spectral_radius" ? 1 - round_looser(1 - wanted, false)
-                                                                          : round_looser(wanted, looser_up);
+  const double value = r.key_path == "requirements.max_spectral_radius"
+                           ? std::min(1 - round_looser(1 - wanted, false), kLoosestSpectralRadius)
+                           : round_looser(wanted, looser_up);
   return {r.key_path, number_text(value),
           fmt::format("upright tune: {} cannot be met with the other requirements; {} can (the search reached {:.4g})",
                       number_text(r.spec_value), number_text(value), r.reachable)};
+}
+
+// The edits with this one in place of any earlier edit of its key.
+void put(std::vector<SpecValueEdit>& edits, const SpecValueEdit& edit) {
+  for (SpecValueEdit& e : edits)
+    if (e.key_path == edit.key_path) {
+      e = edit;
+      return;
+    }
+  edits.push_back(edit);
 }
 
 // A relaxed settling time longer than a scenario: the scenario lengthened to
@@ -316,36 +363,128 @@ std::vector<SpecValueEdit> with_scenarios_long_enough(std::vector<SpecValueEdit>
   const auto& scenarios = spec.requirements.scenarios;
   for (size_t i = 0; i < scenarios.size(); ++i)
     if (settling > 0 && scenarios[i].duration_s < settling + kSettledShowing_s)
-      edits.push_back({fmt::format("requirements.scenarios[{}].duration_s", i),
-                       number_text(std::ceil(settling + kSettledShowing_s)),
-                       "upright tune: long enough to show the relaxed settling time"});
+      put(edits, {fmt::format("requirements.scenarios[{}].duration_s", i), number_text(std::ceil(settling + kSettledShowing_s)),
+                  "upright tune: long enough to show the relaxed settling time"});
   return edits;
 }
 
-// Every requirement violated at the failed design, relaxed together to what
-// one search reaches with the rest held: for robots where no single
-// relaxation suffices (empty when the rest cannot be held either).
+// Every requirement relaxed together, for robots where no single relaxation
+// suffices, in three tries, each only when the last found nothing: the
+// violated metrics loosened together, then tightened by one search with the
+// rest held; every metric loosened so; and every metric loosened with every
+// scenario scaled down by one common factor, the largest (to 1/8) at which
+// the loosened tune is feasible (a stepper whose motor cannot give the
+// torque the spec's push asks through this cascade). A requirement the search
+// then meets at the spec's value stays. Empty when even that fails.
 std::vector<SpecValueEdit> Analysis::joint_relaxation(const Achievable& a) {
-  std::vector<const MetricRequirement*> violated;
-  for (size_t i = 0; i < metrics_.size(); ++i)
+  std::vector<const MetricRequirement*> violated, every;
+  for (size_t i = 0; i < metrics_.size(); ++i) {
+    every.push_back(&metrics_[i]);
     if (a.requirements[i].violated) violated.push_back(&metrics_[i]);
+  }
+  std::vector<ScenarioSize> sizes;
+  for (size_t i = 0; i < spec_.requirements.scenarios.size(); ++i) sizes.push_back(scenario_size(spec_, i));
+  auto scaled = [&sizes, this](double f) {
+    RobotSpec s = spec_;
+    for (const ScenarioSize& z : sizes) z.scale(s, f);
+    return s;
+  };
   std::string binding;
-  if (violated.size() < 2 || !tightest(violated, &binding)) return {};
-  const DesignEvaluation e = problem_.evaluate(last_gains_);
+  double scale = 1;
+  bool found = violated.size() >= 2 && tightest(spec_, violated, &binding).has_value();
+  if (!found) {
+    progress("every requirement loosened");
+    found = tightest(spec_, every, &binding).has_value();
+  }
+  if (!found && !sizes.empty()) {
+    double infeasible = 1;
+    scale = 0;
+    for (int i = 0; i < kScaleBisections; ++i) {
+      const double f = 0.5 * (scale + infeasible);
+      progress(fmt::format("every requirement loosened and the scenarios scaled by {:g}", f));
+      (tightest(scaled(f), every, &binding).has_value() ? scale : infeasible) = f;
+    }
+    found = scale > 0 && tightest(scaled(scale), every, &binding).has_value();
+  }
+  if (!found) return {};
   std::vector<SpecValueEdit> edits;
   for (size_t i = 0; i < metrics_.size(); ++i) {
-    const double inside = split(e, {metrics_[i].constraint}).inside;
-    if (!a.requirements[i].violated || inside <= kFeasibilityTolerance) continue;
+    const double inside = split(last_evaluation_, {metrics_[i].constraint}).inside;
+    if (inside <= kFeasibilityTolerance) continue;
     RequirementReach r = a.requirements[i];
     r.reachable = metrics_[i].needed(r.spec_value, inside);
     edits.push_back(relaxation(r));
   }
+  if (scale < 1)
+    for (const ScenarioSize& z : sizes) {
+      RequirementReach r;
+      r.key_path = z.key_path;
+      r.spec_value = z.spec_value;
+      r.reachable = scale * z.spec_value;
+      edits.push_back(relaxation(r));
+    }
   return edits;
 }
 
+// A copy's edits with every requirement its tune still misses relaxed to what
+// that tune reached (empty when it misses none of them): the tuner's own
+// search lands elsewhere than the analysis's, and the next copy asks only
+// what the last one's tune found.
+std::vector<SpecValueEdit> Analysis::followed(const std::vector<SpecValueEdit>& edits, const RobotSpec& copy,
+                                              const TuneResult& tuned) const {
+  DesignEvaluation at_copy;
+  at_copy.constraints = tuned.constraints;
+  std::vector<SpecValueEdit> out = edits;
+  bool relaxed = false;
+  for (const MetricRequirement& m : metrics_) {
+    const double inside = split(at_copy, {m.constraint}).inside;
+    if (inside <= kFeasibilityTolerance) continue;
+    RequirementReach r;
+    r.key_path = std::string("requirements.") + m.key;
+    r.spec_value = m.value(spec_);
+    r.reachable = m.needed(m.value(copy), inside);
+    put(out, relaxation(r));
+    relaxed = true;
+  }
+  return relaxed ? with_scenarios_long_enough(out, spec_) : std::vector<SpecValueEdit>{};
+}
+
+// The same for what the plant measured: the settling time and overshoot
+// relaxed to the worst of its runs (empty when neither is what failed).
+std::vector<SpecValueEdit> Analysis::followed(const std::vector<SpecValueEdit>& edits, const RobotSpec& copy,
+                                              const PlantMeasurement& measured) const {
+  std::vector<SpecValueEdit> out = edits;
+  bool relaxed = false;
+  auto follow = [&](const char* key, double spec_value, double copy_value, double worst) {
+    if (worst <= copy_value) return;
+    RequirementReach r;
+    r.key_path = std::string("requirements.") + key;
+    r.spec_value = spec_value;
+    r.reachable = worst;
+    put(out, relaxation(r));
+    relaxed = true;
+  };
+  const auto& req = spec_.requirements;
+  follow("settling_time_s", req.settling_time_s, copy.requirements.settling_time_s, measured.worst_settling_s);
+  follow("max_overshoot_pct", 100 * req.max_overshoot_fraction, 100 * copy.requirements.max_overshoot_fraction,
+         100 * measured.worst_overshoot_fraction);
+  return relaxed ? with_scenarios_long_enough(out, spec_) : std::vector<SpecValueEdit>{};
+}
+
+bool Analysis::accepted_on_plant(const RobotSpec& copy, const TuneResult& tuned, PlantMeasurement& measured) const {
+  if (!options_.check_on_plant) return true;
+  progress("checking the copy's design on the nonlinear plant");
+  measured = options_.check_on_plant(copy, tuned.gains);
+  progress(measured.passed ? "the plant meets every requirement of the copy"
+                           : "the plant misses requirements of the copy: " + measured.failure);
+  return measured.passed;
+}
+
 // The cheapest single relaxation the searches found, else the joint one,
-// checked by tuning the copy as `upright tune` would; the next candidate if
-// that tune still fails.
+// checked by tuning the copy as `upright tune` would (and on the plant, when
+// the options say how); a copy that still fails is followed, after the
+// candidates, by the same copy with what it missed relaxed to what its tune
+// or the plant reached.
 void Analysis::propose_copy(Achievable& a) {
   std::vector<size_t> order;
   for (size_t i = 0; i < a.requirements.size(); ++i)
@@ -353,11 +492,17 @@ void Analysis::propose_copy(Achievable& a) {
   std::stable_sort(order.begin(), order.end(),
                    [this](size_t x, size_t y) { return relative_changes_[x] < relative_changes_[y]; });
   std::vector<std::vector<SpecValueEdit>> candidates;
-  for (size_t i : order) candidates.push_back({relaxation(a.requirements[i])});
-  candidates.push_back(joint_relaxation(a));
-  for (auto& c : candidates) c = with_scenarios_long_enough(c, spec_);
+  for (size_t i : order) candidates.push_back(with_scenarios_long_enough({relaxation(a.requirements[i])}, spec_));
+  // The joint relaxation costs several tunes: it joins the candidates only
+  // once every earlier one has been tried.
+  bool joint_tried = false;
   size_t tunes = 0;
-  for (size_t k = 0; k < candidates.size() && tunes < kCopyTunes; ++k) {
+  for (size_t k = 0; tunes < kCopyTunes; ++k) {
+    if (k == candidates.size()) {
+      if (joint_tried) break;
+      joint_tried = true;
+      candidates.push_back(with_scenarios_long_enough(joint_relaxation(a), spec_));
+    }
     if (candidates[k].empty()) continue;
     const std::string text = edit_spec_text(text_, candidates[k]);
     RobotSpec copy;
@@ -375,8 +520,13 @@ void Analysis::propose_copy(Achievable& a) {
     ++tunes;
     a.edits = candidates[k];
     a.spec_text = text;
-    a.copy_feasible = tuned.feasible;
-    if (tuned.feasible) return;
+    PlantMeasurement measured;
+    a.copy_feasible = tuned.feasible && accepted_on_plant(copy, tuned, measured);
+    if (a.copy_feasible) return;
+    if (!tuned.feasible) progress("the copy's tune still fails: " + tuned.binding);
+    std::vector<SpecValueEdit> next =
+        tuned.feasible ? followed(candidates[k], copy, measured) : followed(candidates[k], copy, tuned);
+    if (!next.empty()) candidates.push_back(std::move(next));
   }
 }
 
@@ -388,6 +538,13 @@ bool Analysis::involved(const Scenario& sc) const {
     if (c.value > kFeasibilityTolerance && (c.name.find(at) != std::string::npos || c.detail.find(at) != std::string::npos))
       return true;
   return false;
+}
+
+std::vector<ScenarioSize> Analysis::involved_sizes() const {
+  std::vector<ScenarioSize> sizes;
+  for (size_t i = 0; i < spec_.requirements.scenarios.size(); ++i)
+    if (involved(spec_.requirements.scenarios[i])) sizes.push_back(scenario_size(spec_, i));
+  return sizes;
 }
 
 Achievable Analysis::run() {
@@ -404,24 +561,10 @@ Achievable Analysis::run() {
     progress(fmt::format("{}: spec {:g}, {}", x.key_path, x.spec_value,
                          x.is_reachable ? fmt::format("reachable {:.4g}", x.reachable) : "not reachable: " + x.detail));
   }
-  const double deg = 180 / pi;
-  const auto& scenarios = spec_.requirements.scenarios;
-  for (size_t i = 0; i < scenarios.size(); ++i) {
-    const Scenario& sc = scenarios[i];
-    const std::string at = fmt::format("requirements.scenarios[{}].", i);
-    if (!involved(sc)) continue;
-    if (sc.initial_tilt_rad != 0)
-      a.requirements.push_back(reach_scale(at + "initial_tilt_deg", sc.initial_tilt_rad * deg,
-                                           [i](RobotSpec& s, double f) { s.requirements.scenarios[i].initial_tilt_rad *= f; }));
-    else if (sc.push_N_s != 0)
-      a.requirements.push_back(reach_scale(at + "push_N_s", sc.push_N_s,
-                                           [i](RobotSpec& s, double f) { s.requirements.scenarios[i].push_N_s *= f; }));
-    else
-      a.requirements.push_back(reach_scale(at + "speed_step_m_s", sc.speed_step_m_s,
-                                           [i](RobotSpec& s, double f) { s.requirements.scenarios[i].speed_step_m_s *= f; }));
+  for (const ScenarioSize& size : involved_sizes()) {
+    a.requirements.push_back(reach_scale(size));
     const RequirementReach& x = a.requirements.back();
     relative_changes_.push_back(x.is_reachable ? 1 - x.reachable / x.spec_value : INFINITY);
-
     progress(fmt::format("{}: spec {:g}, {}", x.key_path, x.spec_value,
                          x.is_reachable ? fmt::format("reachable {:.4g}", x.reachable) : "not reachable: " + x.detail));
   }
@@ -441,7 +584,7 @@ std::string Achievable::table() const {
                      r.violated ? "  (violated)" : "");
   for (const SpecValueEdit& e : edits) t += fmt::format("proposed: {} = {}\n", e.key_path, e.new_value);
   if (edits.empty()) t += "proposed: no relaxation of the requirements was found\n";
-  else t += copy_feasible ? "upright tune meets every requirement of the copy\n" : "the copy's tune still fails\n";
+  else t += copy_feasible ? "upright tune meets every requirement of the copy\n" : "the copy still fails\n";
   if (!what_ifs.empty()) t += "what if (the spec's own requirements):\n";
   for (const WhatIf& w : what_ifs)
     t += fmt::format("  {:<28} {:>6}  {}\n", w.lever, w.setting,

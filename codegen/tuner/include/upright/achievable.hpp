@@ -7,6 +7,7 @@
 #pragma once
 
 #include <iosfwd>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,15 +36,30 @@ struct Achievable {
   std::vector<RequirementReach> requirements;
   std::vector<SpecValueEdit> edits;  // the proposed copy's changes
   std::string spec_text;             // the copy (empty: no relaxation found)
-  bool copy_feasible = false;        // `upright tune` of the copy meets every requirement
+  bool copy_feasible = false;        // `upright tune` of the copy meets every requirement (and the plant check)
   std::vector<WhatIf> what_ifs;
   double seconds = 0;
   std::string table() const;         // requirements and what-ifs as text
 };
 
+// What the nonlinear plant measures of a copy's tuned design at every
+// robustness corner (MIL: verify::mil_measurement): whether every run meets
+// the copy's requirements, and the worst settling time and overshoot, the
+// requirements a further relaxation can follow. The linear model the tuner
+// works on is optimistic for the lightly damped designs a heavily relaxed
+// copy admits (a copy that tuned at 5.7 s settled in 6.05 s in MIL).
+struct PlantMeasurement {
+  bool passed = false;
+  double worst_settling_s = 0;
+  double worst_overshoot_fraction = 0;
+  std::string failure;  // the failed checks, when not passed
+};
+using PlantCheck = std::function<PlantMeasurement(const RobotSpec& copy, const CascadeGains& gains)>;
+
 struct AchievableOptions {
   std::ostream* progress = nullptr;
   bool what_ifs = true;
+  PlantCheck check_on_plant;  // empty: a copy is checked by its tune alone
 };
 
 // `failed` is the result of tune(spec); `spec_text` the spec file's text.

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "upright/achievable.hpp"
 #include "upright/mil.hpp"
 
 namespace upright::verify {
@@ -49,6 +50,10 @@ std::vector<VerifiedRun> run_scenarios(const RobotSpec& spec, const ControllerFa
                                        const MilOptions& options = {}, const Progress& progress = {});
 
 bool all_passed(const std::vector<VerifiedRun>& runs);
+
+// MIL of a design tuned for `spec`, summed up for the achievable analysis
+// (AchievableOptions::check_on_plant).
+PlantMeasurement mil_measurement(const RobotSpec& spec, const CascadeGains& gains);
 
 // The requirements table: one row per run, failing cells marked, then the
 // failures spelled out with their numbers.
