@@ -52,11 +52,7 @@ const DriveMapping kDriveMapping = {kRcPitch, kRcRoll, 10};
 const uint8_t kOverrunFaultSteps = 3;
 // While reads fail, the bus is recovered at most this often (steps).
 const uint8_t kRecoveryIntervalSteps = 25;
-// Received bytes handled per step: two periods' worth at the link's baud
-// (10 bits a byte; 47 at 500 Hz, 24 at 1 kHz), so the parser keeps up with
-// a stream at full speed and catches up after a backlog.
-const uint32_t kRxBytesPerTwoPeriods = (2 * kBaud + 10ul * kControlRateHz - 1) / (10ul * kControlRateHz);
-static_assert(kRxBytesPerTwoPeriods <= 64, "more than the receive ring per step");
+// Received bytes handled per step (drivers/uart.hpp).
 const uint8_t kMaxRxBytesPerStep = static_cast<uint8_t>(kRxBytesPerTwoPeriods);
 // Frames answered per step: each costs about 2,000 cycles (refresh, reply,
 // queueing). Two a step are more replies than the link can carry; the

@@ -38,7 +38,7 @@ gtest_discover_tests(upright_pil_faults_tests PROPERTIES LABELS "fault" TIMEOUT 
 # The fault matrix on a robot that arms a second later than the seed: the DC
 # robot at a 125 Hz control rate (its 256 calibration samples then take
 # 2.05 s, past the battery monitor's 1 s verdict) with the link at 38,400 baud
-# (two periods' bytes must fit the firmware's 64-byte receive ring). Its spec
+# (at 115200 baud two periods' bytes would overflow the firmware's receive ring). Its spec
 # is written here from the committed one, its controller generated from the
 # DC robot's committed design (the gains are continuous-time), its firmware
 # built like the seed's.

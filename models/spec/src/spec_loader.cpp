@@ -370,10 +370,21 @@ void check_interrupt_load(Mapping& top, const RobotSpec& s) {
                            100 * cycles::max_load_fraction));
 }
 
+// The link's bytes in two control periods (10 bits a byte) against the
+// firmware's receive ring, which the main loop drains once a step.
+void check_link_load(Mapping& top, const RobotSpec& s) {
+  const double bytes = 2 * s.link.baud / (10 * s.mcu.control_rate_hz);
+  if (bytes <= firmware_cycles::receive_ring_bytes) return;
+  top.error_in("link.baud", fmt::format("{} baud brings {:.0f} bytes in two control periods at {:g} Hz; the "
+                                        "firmware's receive ring holds {:g}: lower the baud or raise the control rate",
+                                        s.link.baud, bytes, s.mcu.control_rate_hz, firmware_cycles::receive_ring_bytes));
+}
+
 // Contradictions between sections, found once every section is read.
 void check_consistency(Mapping& top, const RobotSpec& s) {
   check_physical_reason(top, s);
   check_interrupt_load(top, s);
+  check_link_load(top, s);
   const bool dc = s.actuator.type == ActuatorType::dc_motor;
   const bool inner_loop = s.controller.structure == ControllerStructure::cascade_with_motor_speed_pid;
   if (dc && !inner_loop)

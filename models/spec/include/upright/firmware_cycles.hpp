@@ -6,6 +6,11 @@
 
 namespace upright::firmware_cycles {
 
+// The UART's receive ring at its largest (firmware/drivers/uart.hpp; its
+// indices are bytes): the main loop drains two control periods of bytes a
+// step, and they must fit.
+inline constexpr double receive_ring_bytes = 128;
+
 // One STEP pulse's compare interrupt, from the interrupt's entry to RETI:
 // 43 cycles from the vector's first instruction (drivers/step_pulse.S),
 // 50 with the entry; bench/pil's "left/right step-pulse interrupt" rows
