@@ -1,8 +1,7 @@
 # The corpus (label corpus): every robot in models/corpus/ through `upright
 # all` from its spec alone (run_corpus_robot.cmake). A few minutes a robot.
 # CI (scripts/test.sh) runs the robots named here as well (label corpus_ci):
-# the corpus's fastest robot that passes, heavy-37d (86 s on 2 cores);
-# the whole corpus takes several minutes a robot (README.md's table).
+# heavy-37d, among the quickest (README.md's table has every robot's time).
 set(UPRIGHT_CORPUS_CI heavy-37d-robot)
 file(GLOB UPRIGHT_CORPUS_SPECS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/corpus/*.yaml)
 foreach(spec IN LISTS UPRIGHT_CORPUS_SPECS)
