@@ -47,9 +47,6 @@ void print(const char* what, const FunctionProfile& p) {
               (unsigned long long)p.min_cycles, p.mean_cycles, (unsigned long long)p.max_cycles);
 }
 
-
-const double kPi = 3.14159265358979323846;
-
 // A profile's calls and cycles from one snapshot to a later one.
 struct Window {
   double calls = 0, cycles = 0;
@@ -139,7 +136,7 @@ LoopFigures measure_stand(const RobotSpec& spec, const std::string& elf, const s
 // the rates changing every step) for 2 s.
 LoopFigures measure_balancing(const RobotSpec& spec, const std::string& elf, const std::vector<std::string>& extra) {
   PilOptions o = loop_options(spec, 8.0, extra);
-  o.initial_tilt_rad = 10 * kPi / 180;
+  o.initial_tilt_rad = radians_from_degrees(10);
   o.hand.hold = true;
   PilBoard board(spec, elf, o);
   while (board.record().released_at_s <= 0 && board.run_until(board.time_s() + 0.01)) {

@@ -38,7 +38,7 @@ Measurement measure(const RobotSpec& spec, WheelDrive drive, PlantIntegrator int
   options.max_step_s = max_step_s;
   RunSettings settings;
   settings.seconds = 10;
-  settings.initial_tilt_rad = 10 * 3.14159265358979323846 / 180;
+  settings.initial_tilt_rad = radians_from_degrees(10);
   Measurement best;
   for (int i = 0; i < repeat; ++i) {
     Plant plant(spec, options);

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
 
   Scenario sc;
   sc.name = "probe";
-  sc.initial_tilt_rad = tilt_deg * pi / 180;
+  sc.initial_tilt_rad = radians_from_degrees(tilt_deg);
   sc.push_N_s = push;
   sc.push_at_s = push != 0 ? 0.1 : 0;
   sc.speed_step_m_s = speed;
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   const verify::MilRun mil = verify::run_mil(corner.spec, sc, controller, options, corner.name);
 
   fmt::print("corner {}  spectral radius {:.5f}  MIL's first tilt estimate {:.4f} deg\n", corner.name,
-             loop.spectral_radius(), mil.samples.empty() ? 0.0 : mil.samples.front().outputs.tilt_rad * 180 / pi);
+             loop.spectral_radius(), mil.samples.empty() ? 0.0 : degrees_from_radians(mil.samples.front().outputs.tilt_rad));
   fmt::print("{:>6} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}\n", "t s", "tilt lin", "tilt mil", "v lin",
              "v mil", "w lin", "w mil", "T lin", "T mil");
   double worst_tilt = 0, worst_speed = 0;
@@ -88,10 +88,10 @@ int main(int argc, char** argv) {
     worst_speed = std::max(worst_speed, std::fabs(lin.ground_speed_m_s[k] - s.ground_speed_m_s));
     if (k % every == 0)
       fmt::print("{:6.3f} {:9.4f} {:9.4f} {:8.4f} {:8.4f} {:8.3f} {:8.3f} {:8.4f} {:8.4f}\n", lin.time_s[k],
-                 lin.tilt_rad[k] * 180 / pi, s.tilt_rad * 180 / pi, lin.ground_speed_m_s[k], s.ground_speed_m_s,
+                 degrees_from_radians(lin.tilt_rad[k]), degrees_from_radians(s.tilt_rad), lin.ground_speed_m_s[k], s.ground_speed_m_s,
                  lin.wheel_command_rad_s[k], w_mil, lin.torque_N_m[k], t_mil);
   }
   fmt::print("max |tilt lin - mil| {:.4f} deg, max |speed lin - mil| {:.4f} m/s, MIL fell {}\n",
-             worst_tilt * 180 / pi, worst_speed, mil.metrics.fell ? "yes" : "no");
+             degrees_from_radians(worst_tilt), worst_speed, mil.metrics.fell ? "yes" : "no");
   return 0;
 }

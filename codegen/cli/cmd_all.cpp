@@ -228,9 +228,9 @@ void Pipeline::sil_stage() {
       std::cout << fmt::format("  {} @ {}: {}\n", mil_[i].run.scenario, mil_[i].run.corner,
                                verify::envelope_note(comparison.runs[i]));
   const double worst = comparison.worst_rad;
-  if (!comparison.within) failures.push_back(fmt::format("tilt against MIL or its noise envelope ({:.4f} deg, tolerance {:.3f})", worst * 180 / pi,
-                                              tolerance * 180 / pi));
-  data_.stages[index_ - 1].detail = fmt::format("max |tilt SIL - MIL| {:.4f} deg", worst * 180 / pi);
+  if (!comparison.within) failures.push_back(fmt::format("tilt against MIL or its noise envelope ({:.4f} deg, tolerance {:.3f})", degrees_from_radians(worst),
+                                              degrees_from_radians(tolerance)));
+  data_.stages[index_ - 1].detail = fmt::format("max |tilt SIL - MIL| {:.4f} deg", degrees_from_radians(worst));
   if (!failures.empty()) throw Exit{1, "SIL fails: " + fmt::format("{}", fmt::join(failures, "; "))};
 }
 

@@ -79,7 +79,7 @@ void print_text(const RobotSpec& spec, const LinearModel& lm) {
     const bool oscillatory = e.imag() > 1e-6;
     std::cout << fmt::format("  {:>12.6f} {:+12.6f}i", e.real(), e.imag());
     if (oscillatory)
-      std::cout << fmt::format("   {:.2f} Hz, damping ratio {:.4f}", std::abs(e) / (2 * M_PI), -e.real() / std::abs(e));
+      std::cout << fmt::format("   {:.2f} Hz, damping ratio {:.4f}", std::abs(e) / (2 * pi), -e.real() / std::abs(e));
     if (e.real() > 1e-6) {
       std::cout << "   unstable: time constant " << fmt::format("{:.1f} ms", 1e3 / e.real());
       ++unstable;

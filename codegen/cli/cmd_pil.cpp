@@ -38,7 +38,6 @@ namespace upright::cli {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 struct PilCliOptions {
   std::string spec_path, drive_path, fault, csv_path, vcd_path, build_dir, generated_dir;
@@ -81,7 +80,7 @@ void apply_fault(const std::string& name, double at_s, const RobotSpec& spec, Pi
   else if (name == "wrong_who_am_i") f.who_am_i = 0x70;
   else if (name == "frozen") f.frozen = true;
   else if (name == "bus_low") f.sda_held_low = true;
-  else if (name == "gyro_bias") f.extra_gyro_bias_rad_s[1] = 5 * kPi / 180;
+  else if (name == "gyro_bias") f.extra_gyro_bias_rad_s[1] = radians_from_degrees(5);
   else if (name == "noise_x10") f.noise_multiplier = 10;
   else if (name == "low_battery") {
     o.battery.push_back({at_s, spec.battery.low_cutoff_V - 0.3});
@@ -120,7 +119,7 @@ void write_csv(const std::string& path, const PilRun& run) {
          "drivers_enabled\n";
   for (const PilSample& s : run.trajectory)
     out << fmt::format("{:.4f},{:.5f},{:.4f},{:.5f},{:.5f},{:.4f},{:.4f},{},{},{:.4f},{:.4f},{},{},{}\n", s.avr_time_s,
-                       s.tilt_rad * 180 / kPi, s.tilt_rate_rad_s * 180 / kPi, s.wheel_rad[0], s.wheel_rad[1],
+                       degrees_from_radians(s.tilt_rad), degrees_from_radians(s.tilt_rate_rad_s), s.wheel_rad[0], s.wheel_rad[1],
                        s.wheel_rate_rad_s[0], s.wheel_rate_rad_s[1], s.microsteps[0], s.microsteps[1], s.duty[0],
                        s.duty[1], s.encoder_counts[0], s.encoder_counts[1], s.drivers_enabled ? 1 : 0);
 }
@@ -149,7 +148,7 @@ void run_pil_command(const PilCliOptions& c) {
 
   PilOptions o;
   o.seconds = c.seconds;
-  o.initial_tilt_rad = c.initial_tilt_deg * kPi / 180;
+  o.initial_tilt_rad = radians_from_degrees(c.initial_tilt_deg);
   o.push_N_s = c.push_N_s;
   o.push_at_s = c.push_at_s;
   o.stop_when_fallen = false;  // see the cut-off act
@@ -172,7 +171,7 @@ void run_pil_command(const PilCliOptions& c) {
   for (double t = 1; !board.stopped(); t += 1) {
     board.run_until(std::min(t, c.seconds));
     const PilSample& s = board.record().trajectory.back();
-    std::cerr << fmt::format("  t {:5.2f} s  tilt {:6.2f} deg  drivers {}\n", s.avr_time_s, s.tilt_rad * 180 / kPi,
+    std::cerr << fmt::format("  t {:5.2f} s  tilt {:6.2f} deg  drivers {}\n", s.avr_time_s, degrees_from_radians(s.tilt_rad),
                              s.drivers_enabled ? "on" : "off");
     if (t >= c.seconds) break;
   }
@@ -189,7 +188,7 @@ void run_pil_command(const PilCliOptions& c) {
   bool settled = armed_at > 0 && settled_from < run.simulated_s;
   for (const PilSample& s : run.trajectory)
     if (s.avr_time_s >= settled_from) {
-      final_abs_tilt_deg = std::max(final_abs_tilt_deg, std::fabs(s.tilt_rad) * 180 / kPi);
+      final_abs_tilt_deg = std::max(final_abs_tilt_deg, degrees_from_radians(std::fabs(s.tilt_rad)));
       if (std::fabs(s.tilt_rad) > spec.requirements.settling_band_rad) settled = false;
     }
   std::cout << fmt::format("upright pil {}: {:.2f} s simulated in {:.2f} s ({:.2f}x real time), stop: {}\n", spec.name,
@@ -212,7 +211,7 @@ void run_pil_command(const PilCliOptions& c) {
     const double band = spec.requirements.settling_band_rad;
     const double last_out = last_outside_band_s(run, free_from, band);
     std::cout << fmt::format("  settling (|tilt| within {:.2f} deg from then on): {}  (required within {:.1f} s)\n",
-                             band * 180 / kPi,
+                             degrees_from_radians(band),
                              last_out < run.simulated_s - 1e-3 ? fmt::format("{:.3f} s after release", last_out - free_from)
                                                                : std::string("not settled by the end"),
                              spec.requirements.settling_time_s);
@@ -220,7 +219,7 @@ void run_pil_command(const PilCliOptions& c) {
   if (armed_at > 0 && settled_from < run.simulated_s)
     std::cout << fmt::format("  |tilt| after {:.1f} s on its own: at most {:.2f} deg (band {:.2f})\n",
                              spec.requirements.settling_time_s, final_abs_tilt_deg,
-                             spec.requirements.settling_band_rad * 180 / kPi);
+                             degrees_from_radians(spec.requirements.settling_band_rad));
   if (run.stop_reason != "time") throw Exit{1, "upright pil: the AVR stopped: " + run.stop_reason};
   if (run.fallen) throw Exit{1, "upright pil: the robot fell"};
   if (c.fault.empty()) {

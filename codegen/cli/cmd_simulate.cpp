@@ -23,7 +23,7 @@ namespace upright::cli {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180;
+constexpr double kDeg = radians_per_degree;
 
 // One CSV column: its header (name with unit) and how to read it off the plant.
 struct Column {

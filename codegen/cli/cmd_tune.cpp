@@ -32,7 +32,7 @@ void print_tune_result(const RobotSpec& spec, const TuneResult& r) {
   fmt::print("  {:<22} {:>10} {:>10} {:>11} {:>14}\n", "scenario", "settling s", "overshoot", "peak tilt", "peak steps/s");
   for (const ScenarioMetrics& s : m.nominal)
     fmt::print("  {:<22} {:>10.3f} {:>9.1f}% {:>9.2f}deg {:>14.0f}\n", s.scenario, s.settling_time_s,
-               100 * s.overshoot_fraction, s.peak_tilt_rad * 180 / pi, s.peak_step_rate_hz);
+               100 * s.overshoot_fraction, degrees_from_radians(s.peak_tilt_rad), s.peak_step_rate_hz);
   fmt::print("  worst settling {:.3f} s at {}\n", m.worst_settling_time_s, m.worst_corner);
   fmt::print("  margins: gain {:.1f} dB, phase {:.1f} deg, delay {:.2f} ms (crossover {:.2f} Hz)\n",
              m.gain_margin_db, m.phase_margin_deg, 1e3 * m.delay_margin_s, m.crossover_hz);

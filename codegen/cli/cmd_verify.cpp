@@ -39,7 +39,7 @@ struct VerifyOptions {
   bool stepper_pulses = false;
 };
 
-constexpr double kDeg = 180 / pi;
+constexpr double kDeg = degrees_per_radian;
 
 std::string file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -16,7 +16,7 @@ TEST(PilBoardLockstep, PlantAdvancesWithTheAvrClock) {
   const RobotSpec spec = seed_spec();
   PilOptions options;
   options.seconds = 0.3;
-  options.initial_tilt_rad = 5 * pi / 180;
+  options.initial_tilt_rad = radians_from_degrees(5);
   options.stop_when_fallen = false;
   const PilRun run = run_pil(spec, test_firmware(), options);
 
@@ -36,7 +36,7 @@ TEST(PilBoardLockstep, PlantAdvancesWithTheAvrClock) {
 
 TEST(PilBoardLockstep, SensorClockFollowsThePlant) {
   PilOptions options;
-  options.initial_tilt_rad = 3 * pi / 180;
+  options.initial_tilt_rad = radians_from_degrees(3);
   PilBoard board(seed_spec(), test_firmware(), options);
   run_windows_to(board, 0.050);
   EXPECT_DOUBLE_EQ(board.sensor().time_s(), board.plant().time_s());
@@ -46,7 +46,7 @@ TEST(PilBoardLockstep, SensorClockFollowsThePlant) {
 TEST(PilBoardLockstep, StopsWhenTheRobotHasFallen) {
   PilOptions options;
   options.seconds = 3;
-  options.initial_tilt_rad = 20 * pi / 180;
+  options.initial_tilt_rad = radians_from_degrees(20);
   const PilRun run = run_pil(seed_spec(), test_firmware(), options);
   EXPECT_TRUE(run.fallen);
   EXPECT_EQ(run.stop_reason, "fallen");

@@ -107,7 +107,7 @@ TEST(PilBoardPins, EncoderLinesFollowTheDcPlantsWheelsOneWindowLate) {
   ASSERT_EQ(spec.actuator.type, ActuatorType::dc_motor);
   PilOptions options;
   options.seconds = 0.25;
-  options.initial_tilt_rad = 10 * pi / 180;
+  options.initial_tilt_rad = radians_from_degrees(10);
   options.plant.friction = false;  // the gearbox would hold the wheels; let the fall turn them
   const PilRun run = run_pil(spec, test_firmware(), options);
   ASSERT_EQ(run.trajectory.size(), 250u);

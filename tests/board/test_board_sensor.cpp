@@ -51,7 +51,7 @@ TEST(PilBoardSensor, HonoursWritesAndBurstReadsTheModelsImage) {
   EXPECT_EQ(board.record().twi.back().bytes, Bytes(image.begin(), image.end()));
 
   const Mpu6050Sample sample = decode_output_image(image, 65.5, 8192);
-  const double accel_lsb = 9.80665 / 8192, gyro_lsb = pi / 180 / 65.5;
+  const double accel_lsb = standard_gravity_m_s2 / 8192, gyro_lsb = radians_per_degree / 65.5;
   EXPECT_NEAR(sample.specific_force_m_s2[0], 0.3, accel_lsb);
   EXPECT_NEAR(sample.specific_force_m_s2[1], -0.2, accel_lsb);
   EXPECT_NEAR(sample.specific_force_m_s2[2], 9.80665 + 0.1, accel_lsb);

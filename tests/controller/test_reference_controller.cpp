@@ -9,7 +9,7 @@
 namespace {
 
 using namespace upright;
-const double deg = pi / 180;
+const double deg = radians_per_degree;
 const double g0 = standard_gravity_m_s2;
 
 RobotSpec seed() { return load_spec(std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml"); }

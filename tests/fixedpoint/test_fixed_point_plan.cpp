@@ -50,7 +50,7 @@ TEST(Plan, EveryStoredSignalFitsItsContainer) {
 TEST(Plan, BudgetsMeetIssueGoals) {
   const auto seed = test::robot("seed-robot");
   const FixedPointPlan p = analyse(seed.spec, seed.design);
-  EXPECT_LE(p.signal("tilt").error, 0.05 * pi / 180);
+  EXPECT_LE(p.signal("tilt").error, radians_from_degrees(0.05));
   EXPECT_LE(p.signal("step_rate_left").error, 1.0);
   const auto dc = test::robot("dc-encoder-robot");
   const FixedPointPlan q = analyse(dc.spec, dc.design);

@@ -47,7 +47,7 @@ TEST(SilOpenLoop, AmbiguousReleaseThenFallKeepsTheFiltersTogether) {
   const FixedPointPlan plan = analyse(r.spec, r.design);
   auto generated = test::committed_controller("dc-encoder-robot");
   // Equal accelerometer sides are exactly on a 45 deg cut-off.
-  ASSERT_NEAR(r.design.fall_cutoff_rad, M_PI / 4, 1e-12) << "the spec's cut-off moved: pick sides on it";
+  ASSERT_NEAR(r.design.fall_cutoff_rad, pi / 4, 1e-12) << "the spec's cut-off moved: pick sides on it";
   SilRun run;
   run.kind = "extremes";
   ControllerInputs in;

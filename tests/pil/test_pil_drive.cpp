@@ -54,7 +54,7 @@ struct Drive {
 
 Drive drive_for(const RobotSpec& spec, const Scenario& sc) {
   const auto& limits = spec.controller.limits;
-  const double max_turn_dps = limits.max_turn_rate_rad_s * 180 / pi;
+  const double max_turn_dps = degrees_from_radians(limits.max_turn_rate_rad_s);
   return {sc.speed_step_m_s, kTurnRate_dps, stick_us(sc.speed_step_m_s, limits.max_speed_m_s),
           stick_us(-kTurnRate_dps, max_turn_dps)};
 }
@@ -198,7 +198,7 @@ TEST(PilDrive, SpeedStepFollowsMilWithQuietSensors) {
               "(band %.3f), tilt at most %.3f deg (tolerance %.3f)\n",
               sc.speed_step_m_s, p.settling_time_s, 100 * p.overshoot_fraction, mil.metrics.settling_time_s,
               100 * mil.metrics.overshoot_fraction, a.lag_s * 1e3, a.speed_gap_m_s, req.settling_band_speed_m_s,
-              a.tilt_gap_rad * 180 / pi, req.sil_tilt_tolerance_rad * 180 / pi);
+              degrees_from_radians(a.tilt_gap_rad), degrees_from_radians(req.sil_tilt_tolerance_rad));
   EXPECT_TRUE(p.settled);
   EXPECT_FALSE(mil.metrics.fell);
   EXPECT_LT(p.settling_time_s, req.settling_time_s);

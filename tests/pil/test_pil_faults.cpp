@@ -65,11 +65,11 @@ TEST(PilFault, AllZerosOnTheFloorLeavesTheRobotLyingAtTheLyingTilt) {
   const double end_tilt = run.trajectory.back().tilt_rad;
   std::printf("fell at %.3f s; after it |tilt| at most %.2f deg, %.3f deg off the lying %.2f deg from a second on; "
               "%.2f deg at %.1f s\n",
-              run.fallen_at_s, peak * 180 / pi, off_rest * 180 / pi, lying * 180 / pi, end_tilt * 180 / pi,
+              run.fallen_at_s, degrees_from_radians(peak), degrees_from_radians(off_rest), degrees_from_radians(lying), degrees_from_radians(end_tilt),
               run.simulated_s);
   EXPECT_NEAR(run.simulated_s, o.seconds, 1e-3);
-  EXPECT_LT(peak, lying + 2 * pi / 180);
-  EXPECT_LT(off_rest, 1 * pi / 180);
+  EXPECT_LT(peak, lying + radians_from_degrees(2));
+  EXPECT_LT(off_rest, radians_from_degrees(1));
   EXPECT_FALSE(enabled_at(run, o.seconds - 0.01));
 }
 

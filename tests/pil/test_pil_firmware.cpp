@@ -107,7 +107,7 @@ TEST(PilFirmware, FromTenDegreesUnheldItNeverArms) {
   const RobotSpec spec = seed_spec();
   PilOptions o;
   o.seconds = 1.5;
-  o.initial_tilt_rad = 10 * pi / 180;
+  o.initial_tilt_rad = radians_from_degrees(10);
   o.stop_when_fallen = false;
   poll_status(o, 0.05, 1.5, 0.05);
   const PilRun run = run_pil(spec, seed_firmware(), o);
@@ -139,7 +139,7 @@ TEST(PilFirmware, ArmsOnTheFloorAndReportsTheClosedLoop) {
   ASSERT_TRUE(status);
   std::printf("floor, upright start: armed at %.3f s; max |tilt| after arming %.2f deg; fell=%d; "
               "final status armed=%d fault %d; PIL speed %.2f x real time\n",
-              armed_at, max_tilt * 180 / pi, run.fallen, status->armed, status->fault, run.speed_ratio);
+              armed_at, degrees_from_radians(max_tilt), run.fallen, status->armed, status->fault, run.speed_ratio);
   // Fallen (the plant's 80 deg) while the drivers still run would be a cut-off failure.
   if (run.fallen) {
     EXPECT_FALSE(enabled_at(run, run.fallen_at_s));

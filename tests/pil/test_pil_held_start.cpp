@@ -150,9 +150,9 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
   std::printf("held start from %.1f deg: released at %.4f s; peak |tilt| %.2f deg; settled (band %.2f deg) %.3f s "
               "after release; PIL outside the envelope of %d MIL noise seeds by at most %.4f deg (tolerance %.3f deg); "
               "|PIL - MIL seed 1| at most %.4f deg at %.3f s\n",
-              scenario.initial_tilt_rad * 180 / pi, pil.released_at_s, peak * 180 / pi, band * 180 / pi, last_outside,
-              kEnvelopeSeeds, outside * 180 / pi, spec.requirements.sil_tilt_tolerance_rad * 180 / pi,
-              pointwise * 180 / pi, pointwise_at);
+              degrees_from_radians(scenario.initial_tilt_rad), pil.released_at_s, degrees_from_radians(peak), degrees_from_radians(band), last_outside,
+              kEnvelopeSeeds, degrees_from_radians(outside), degrees_from_radians(spec.requirements.sil_tilt_tolerance_rad),
+              degrees_from_radians(pointwise), pointwise_at);
   for (const verify::MilRun& m : mil) EXPECT_FALSE(m.metrics.fell);
   // NOT the spec's tolerance: this PIL realisation (sensor seed 1) lies 0.43
   // deg outside the envelope (0.36 with an earlier design; 0.41 deg outside
@@ -160,7 +160,7 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
   // 2-5 within 0.18 deg; the single-sample filter seed at arming spreads the
   // start by about 0.13 deg RMS. The chain itself is held to the tolerance by
   // FollowsMilSampleBySampleWithQuietSensors; this bound catches a regression.
-  EXPECT_LE(outside, 0.6 * pi / 180);
+  EXPECT_LE(outside, radians_from_degrees(0.6));
 }
 
 // Sample by sample, with quiet sensors: what is left is the chain itself
@@ -176,8 +176,8 @@ TEST(PilHeldStart, FollowsMilSampleBySampleWithQuietSensors) {
   const verify::MilRun mil = mil_run(spec, scenario);
   const auto [worst, worst_at] = worst_difference(pil, mil);
   std::printf("quiet sensors, from %.1f deg: |PIL - MIL| tilt at most %.4f deg at %.3f s (tolerance %.3f deg)\n",
-              scenario.initial_tilt_rad * 180 / pi, worst * 180 / pi, worst_at,
-              spec.requirements.sil_tilt_tolerance_rad * 180 / pi);
+              degrees_from_radians(scenario.initial_tilt_rad), degrees_from_radians(worst), worst_at,
+              degrees_from_radians(spec.requirements.sil_tilt_tolerance_rad));
   EXPECT_FALSE(pil.fallen);
   EXPECT_FALSE(mil.metrics.fell);
   EXPECT_LE(worst, spec.requirements.sil_tilt_tolerance_rad);

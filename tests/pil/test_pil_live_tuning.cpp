@@ -36,12 +36,12 @@ TEST(PilLiveTuning, SetPidChangesTheRunningController) {
   const PilRun tuned = balancing_run(spec, false);
   ASSERT_GT(tuned.released_at_s, 0);
   ASSERT_LT(tuned.released_at_s, 2.9);
-  EXPECT_LT(peak_tilt_after(tuned, 3.0), 2 * pi / 180);  // balancing throughout
+  EXPECT_LT(peak_tilt_after(tuned, 3.0), radians_from_degrees(2));  // balancing throughout
 
   const PilRun zeroed = balancing_run(spec, true);
   ASSERT_GT(zeroed.released_at_s, 0);
   EXPECT_LT(peak_tilt_after(zeroed, 2.0) - peak_tilt_after(zeroed, 3.0), 1e-12);  // upright until the request
-  EXPECT_GT(peak_tilt_after(zeroed, 3.0), 20 * pi / 180);                        // no feedback: it topples
+  EXPECT_GT(peak_tilt_after(zeroed, 3.0), radians_from_degrees(20));                        // no feedback: it topples
   const std::vector<MspReply> pid = replies(zeroed, kMspPid);
   ASSERT_FALSE(pid.empty());
   ASSERT_GE(pid.back().payload.size(), 30u);

@@ -12,13 +12,13 @@ TEST(StepperLaw, HoldingTorqueScalesWithDriverCurrent) {
   const StepperLaw law = StepperLaw::from_spec(test::seed_spec().actuator);
   EXPECT_NEAR(law.holding_torque_N_m, 0.314 * 1.0 / 1.2, 1e-12);
   EXPECT_EQ(law.rotor_teeth, 50);
-  EXPECT_NEAR(law.microstep_angle_rad, 2 * test::kPi / 3200, 1e-15);
+  EXPECT_NEAR(law.microstep_angle_rad, 2 * pi / 3200, 1e-15);
 }
 
 TEST(StepperLaw, TorqueAngleSineRestoresTowardsTheCommand) {
   StepperLaw law = StepperLaw::from_spec(test::seed_spec().actuator);
   law.pull_out_curve.clear();
-  const double eighth_tooth = 2 * test::kPi / 50 / 8;  // sin(50 * angle) = sin(pi/4)
+  const double eighth_tooth = 2 * pi / 50 / 8;  // sin(50 * angle) = sin(pi/4)
   EXPECT_NEAR(law.torque_N_m(eighth_tooth, 0, 0, false), -law.holding_torque_N_m * std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(law.torque_N_m(-eighth_tooth, 0, 0, false), law.holding_torque_N_m * std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(law.stiffness_N_m_per_rad(), law.holding_torque_N_m * 50, 1e-12);
@@ -26,12 +26,12 @@ TEST(StepperLaw, TorqueAngleSineRestoresTowardsTheCommand) {
 
 TEST(StepperLaw, PullOutCurveLimitsTheTorqueAtSpeed) {
   const StepperLaw law = StepperLaw::from_spec(test::seed_spec().actuator);
-  const double rps = 2 * test::kPi;
+  const double rps = 2 * pi;
   EXPECT_NEAR(law.pull_out_torque_N_m(0), 0.24, 1e-12);
   EXPECT_NEAR(law.pull_out_torque_N_m(5 * rps), 0.15, 1e-12);    // between 4 (0.17) and 6 (0.13) rps
   EXPECT_NEAR(law.pull_out_torque_N_m(-5 * rps), 0.15, 1e-12);   // either direction
   EXPECT_NEAR(law.pull_out_torque_N_m(40 * rps), 0.05, 1e-12);   // past the curve: its last value
-  const double quarter_tooth = 2 * test::kPi / 50 / 4;           // the sine's peak, 0.26 N m
+  const double quarter_tooth = 2 * pi / 50 / 4;           // the sine's peak, 0.26 N m
   EXPECT_NEAR(law.torque_N_m(quarter_tooth, 0, 10 * rps, false), -0.08, 1e-12);
   EXPECT_NEAR(law.torque_N_m(quarter_tooth, 0, 10 * rps, true), -0.08 - 1e-3 * 10 * rps, 1e-12);
 }

@@ -131,7 +131,7 @@ TEST(Linearize, OneUnstablePoleOfThePendulumsSize) {
   for (const auto& e : stepper_poles)
     if (e.imag() > 0) {
       const double zeta = -e.real() / std::abs(e);
-      EXPECT_GT(std::abs(e) / (2 * test::kPi), 20.0);
+      EXPECT_GT(std::abs(e) / (2 * pi), 20.0);
       EXPECT_LT(zeta, 0.05);
       ++oscillatory;
     }

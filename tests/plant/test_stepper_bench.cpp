@@ -110,7 +110,7 @@ std::vector<double> ringing(PlantOptions options) {
   const RobotSpec spec = test::seed_spec();
   Plant plant(spec, options);
   PlantPoint start;
-  const double half_microstep = 0.5 * 2 * test::kPi / 3200;
+  const double half_microstep = 0.5 * 2 * pi / 3200;
   start.wheel_rad = {half_microstep, half_microstep};
   plant.reset(start);
   const PlantInputs hold;  // no pulses: the command stays where reset put it

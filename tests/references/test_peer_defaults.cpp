@@ -31,7 +31,7 @@ TEST(PeerDefaults, LimitsAndPerLoopFactorsAtThreeMilliseconds) {
   const PeerConversion& c = seed_conversion();
   EXPECT_NEAR(c.max_wheel_speed_rad_s, 350 * 0.0969627, 1e-4);      // 33.94 rad/s
   EXPECT_NEAR(c.max_wheel_accel_rad_s2, 4 * 0.0969627 / 0.003, 1e-2); // 129.3 rad/s^2
-  EXPECT_NEAR(c.tilt_setpoint_limit_rad, 13 * pi / 180, 1e-9);
+  EXPECT_NEAR(c.tilt_setpoint_limit_rad, radians_from_degrees(13), 1e-9);
   EXPECT_NEAR(c.filter_time_constant_s, 2.1, 1e-12);                  // 700 loops of 3 ms
   // beta 0.08 per loop: tau = 3 ms (1/0.08 - 1) = 34.5 ms -> 4.613 Hz
   EXPECT_NEAR(c.speed_average_corner_hz, 1 / (2 * pi * 0.0345), 1e-9);

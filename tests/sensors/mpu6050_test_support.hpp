@@ -11,8 +11,7 @@
 
 namespace upright::test {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = radians_per_degree;
 constexpr double kG = mpu6050::kStandardGravity_m_s2;
 
 // The seed robot's MPU6050 as its spec describes it (models/seed-robot.yaml).

@@ -65,13 +65,13 @@ double measured_gain(Sensor sensor, int cfg, double frequency_hz) {
   for (long i = 0; i <= n; ++i) {
     const double t = i / rate_hz;
     ImuKinematics k = at_rest();
-    const double v = amplitude * std::sin(2 * kPi * frequency_hz * t);
+    const double v = amplitude * std::sin(2 * pi * frequency_hz * t);
     if (sensor == Sensor::gyro) k.angular_rate_rad_s[1] = v; else k.specific_force_m_s2[0] = v;
     chip.advance_to(t, k);
     if (t < 1.0) continue;
     const Mpu6050Sample out = chip.latest_sample();
     const double y = (sensor == Sensor::gyro) ? out.angular_rate_rad_s[1] : out.specific_force_m_s2[0];
-    const double basis[3] = {std::sin(2 * kPi * frequency_hz * t), std::cos(2 * kPi * frequency_hz * t), 1.0};
+    const double basis[3] = {std::sin(2 * pi * frequency_hz * t), std::cos(2 * pi * frequency_hz * t), 1.0};
     for (int p = 0; p < 3; ++p) {
       r[p] += basis[p] * y;
       for (int q = 0; q < 3; ++q) s[p][q] += basis[p] * basis[q];

@@ -12,7 +12,7 @@
 namespace {
 
 using upright::pi;
-const double deg = pi / 180.0;
+const double deg = upright::radians_per_degree;
 const double g0 = 9.80665;
 
 upright::RobotSpec seed() { return upright::load_spec(std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml"); }

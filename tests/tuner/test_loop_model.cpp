@@ -44,13 +44,13 @@ TEST(ClosedLoop, BalancingGainsAreStableAndRecoverFromTenDegrees) {
   EXPECT_LT(loop.spectral_radius(), 1.0);
   Scenario tilt;
   tilt.name = "tilt";
-  tilt.initial_tilt_rad = 10 * pi / 180;
+  tilt.initial_tilt_rad = radians_from_degrees(10);
   tilt.duration_s = 10;
   const Response r = loop.simulate(tilt);
   EXPECT_NEAR(r.tilt_rad.front(), tilt.initial_tilt_rad, 1e-12);
   // From boot the hand-found gains' slow speed integrator is still working
   // off the accelerometer bias after 10 s (0.13 deg).
-  EXPECT_LT(std::fabs(r.tilt_rad.back()), 0.2 * pi / 180);
+  EXPECT_LT(std::fabs(r.tilt_rad.back()), radians_from_degrees(0.2));
   const ResponseMetrics m = evaluate_response(r, tilt, spec);
   EXPECT_LT(m.settling_time_s, tilt.duration_s);
   EXPECT_GE(m.peak_tilt_rad, tilt.initial_tilt_rad - 1e-9);

@@ -50,7 +50,7 @@ double largest_tilt_difference_deg(const std::string& name, double tilt_deg, dou
   const Corner corner = robustness_corners(r.spec).at(1);  // mass+ com+ inertia+
   Scenario sc;
   sc.name = "probe";
-  sc.initial_tilt_rad = tilt_deg * pi / 180;
+  sc.initial_tilt_rad = radians_from_degrees(tilt_deg);
   sc.duration_s = seconds;
   const LoopPlant plant = make_loop_plant(corner.spec, corner.name);
   const Response model = ClosedLoop(plant, r.design).simulate(sc);
@@ -60,7 +60,7 @@ double largest_tilt_difference_deg(const std::string& name, double tilt_deg, dou
   double largest = 0;
   for (size_t k = 0; k < std::min(model.tilt_rad.size(), mil.samples.size()); ++k)
     largest = std::max(largest, std::fabs(model.tilt_rad[k] - mil.samples[k].tilt_rad));
-  return largest * 180 / pi;
+  return degrees_from_radians(largest);
 }
 
 // Measured 0.26 deg, both in the same small stick-slip cycle (before the

@@ -17,7 +17,7 @@ namespace {
 using namespace upright;
 using namespace upright::verify;
 
-constexpr double kDeg = pi / 180;
+constexpr double kDeg = radians_per_degree;
 
 TEST(Mil, OutputIsAppliedOnePeriodLate) {
   const auto r = test::seed_robot();

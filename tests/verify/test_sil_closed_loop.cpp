@@ -32,8 +32,8 @@ TEST(SilClosedLoop, TiltWithinToleranceOfMil) {
   for (const RequirementCheck& check : check_requirements(sil.metrics, r.spec))
     EXPECT_TRUE(check.passed) << check.name << ": " << check.text;
   const TiltComparison c = compare_tilt(mil, sil);
-  std::cout << "max |tilt SIL - MIL| " << c.max_difference_rad * 180 / pi << " deg at " << c.at_s
-            << " s, tolerance " << r.spec.requirements.sil_tilt_tolerance_rad * 180 / pi << " deg\n";
+  std::cout << "max |tilt SIL - MIL| " << degrees_from_radians(c.max_difference_rad) << " deg at " << c.at_s
+            << " s, tolerance " << degrees_from_radians(r.spec.requirements.sil_tilt_tolerance_rad) << " deg\n";
   EXPECT_TRUE(c.same_length);
   EXPECT_EQ(c.compared, mil.samples.size());
   EXPECT_LE(c.max_difference_rad, r.spec.requirements.sil_tilt_tolerance_rad);
@@ -52,7 +52,7 @@ TEST(SilClosedLoop, TracksMilOverTheFirstTenthsOfASecond) {
   const auto sil_controller = sil_controller_factory(r.spec, r.design, committed_library(r.spec.name))();
   const MilRun sil = run_mil(r.spec, sc, *sil_controller);
   const TiltComparison c = compare_tilt(mil, sil);
-  std::cout << "first 0.3 s: max |tilt SIL - MIL| " << c.max_difference_rad * 180 / pi << " deg at " << c.at_s << " s\n";
+  std::cout << "first 0.3 s: max |tilt SIL - MIL| " << degrees_from_radians(c.max_difference_rad) << " deg at " << c.at_s << " s\n";
   EXPECT_TRUE(c.same_length);
   EXPECT_GT(c.compared, 100u);
   EXPECT_LE(c.max_difference_rad, r.spec.requirements.sil_tilt_tolerance_rad);
@@ -97,7 +97,7 @@ std::vector<MilRun> limit_cycle_seeds(double amplitude_rad, int count) {
 }
 
 TEST(SilAgainstNoiseSeeds, OneMoreRealisationOfTheLimitCycleIsWithinTolerance) {
-  const double amplitude = 1.0 * pi / 180, tolerance = 0.2 * pi / 180;
+  const double amplitude = radians_from_degrees(1.0), tolerance = radians_from_degrees(0.2);
   const std::vector<MilRun> seeds = limit_cycle_seeds(amplitude, 1 + kMilNoiseSeeds);
   for (std::uint64_t seed = 200; seed < 210; ++seed) {
     const TiltComparison c = compare_with_noise_seeds(limit_cycle(amplitude, 2.0, seed), seeds, tolerance);
@@ -108,7 +108,7 @@ TEST(SilAgainstNoiseSeeds, OneMoreRealisationOfTheLimitCycleIsWithinTolerance) {
 }
 
 TEST(SilAgainstNoiseSeeds, ALargerLimitCycleIsOutsideTolerance) {
-  const double amplitude = 1.0 * pi / 180, tolerance = 0.2 * pi / 180;
+  const double amplitude = radians_from_degrees(1.0), tolerance = radians_from_degrees(0.2);
   const std::vector<MilRun> seeds = limit_cycle_seeds(amplitude, 1 + kMilNoiseSeeds);
   const TiltComparison c = compare_with_noise_seeds(limit_cycle(1.5 * amplitude, 2.0, 200), seeds, tolerance);
   std::cout << "1.5 x the amplitude: " << envelope_note(c) << '\n';
@@ -119,7 +119,7 @@ TEST(SilAgainstNoiseSeeds, ALargerLimitCycleIsOutsideTolerance) {
 }
 
 TEST(SilAgainstNoiseSeeds, AnOffsetLimitCycleIsOutsideTolerance) {
-  const double amplitude = 1.0 * pi / 180, tolerance = 0.2 * pi / 180;
+  const double amplitude = radians_from_degrees(1.0), tolerance = radians_from_degrees(0.2);
   const std::vector<MilRun> seeds = limit_cycle_seeds(amplitude, 1 + kMilNoiseSeeds);
   MilRun sil = limit_cycle(amplitude, 2.0, 200);
   for (MilSample& s : sil.samples) s.tilt_rad += 0.4 * amplitude;
@@ -129,13 +129,13 @@ TEST(SilAgainstNoiseSeeds, AnOffsetLimitCycleIsOutsideTolerance) {
 }
 
 TEST(SilAgainstNoiseSeeds, SeedsThatAgreeKeepTheSampleBySampleComparison) {
-  const double tolerance = 0.2 * pi / 180;
-  const std::vector<MilRun> seeds(3, limit_cycle(1.0 * pi / 180, 2.0, 100));
+  const double tolerance = radians_from_degrees(0.2);
+  const std::vector<MilRun> seeds(3, limit_cycle(radians_from_degrees(1.0), 2.0, 100));
   MilRun sil = seeds.front();
-  for (MilSample& s : sil.samples) s.tilt_rad += 0.3 * pi / 180;
+  for (MilSample& s : sil.samples) s.tilt_rad += radians_from_degrees(0.3);
   const TiltComparison c = compare_with_noise_seeds(sil, seeds, tolerance);
   EXPECT_FALSE(c.ill_posed);
-  EXPECT_NEAR(c.excess_rad(), 0.3 * pi / 180, 1e-12);
+  EXPECT_NEAR(c.excess_rad(), radians_from_degrees(0.3), 1e-12);
   EXPECT_FALSE(c.within(tolerance));
 }
 

@@ -138,11 +138,11 @@ TEST(StepPulses, SpeedStepAsWithTheLinearSweep) {
   options.stepper_pulses = true;
   const MilRun pulsed = run_mil(r.spec, sc, pulsed_controller, options);
   std::printf("speed step: linear sweep settles in %.3f s, peak tilt %.3f deg; pulses %.3f s, %.3f deg\n",
-              linear.metrics.settling_time_s, linear.metrics.peak_tilt_rad * 180 / pi,
-              pulsed.metrics.settling_time_s, pulsed.metrics.peak_tilt_rad * 180 / pi);
+              linear.metrics.settling_time_s, degrees_from_radians(linear.metrics.peak_tilt_rad),
+              pulsed.metrics.settling_time_s, degrees_from_radians(pulsed.metrics.peak_tilt_rad));
   EXPECT_FALSE(pulsed.metrics.fell);
   EXPECT_TRUE(pulsed.metrics.settled);
-  EXPECT_NEAR(pulsed.metrics.peak_tilt_rad, linear.metrics.peak_tilt_rad, 0.25 * pi / 180);
+  EXPECT_NEAR(pulsed.metrics.peak_tilt_rad, linear.metrics.peak_tilt_rad, radians_from_degrees(0.25));
   EXPECT_NEAR(pulsed.metrics.settling_time_s, linear.metrics.settling_time_s, 0.2);
 }
 

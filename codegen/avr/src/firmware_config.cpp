@@ -152,7 +152,7 @@ data template_data(const RobotSpec& spec, const std::string& tool_version) {
   d.set("baud_error_permille", fmt::format("{:.1f}", 1000 * uart.error_fraction));
   d.set("link_timeout_ms", std::to_string(std::lround(spec.link.timeout_s * 1000)));
   d.set("max_speed_mm_s", std::to_string(std::lround(spec.controller.limits.max_speed_m_s * 1000)));
-  d.set("max_turn_dps", std::to_string(std::lround(spec.controller.limits.max_turn_rate_rad_s * 180 / pi)));
+  d.set("max_turn_dps", std::to_string(std::lround(degrees_from_radians(spec.controller.limits.max_turn_rate_rad_s))));
   d.set("fall_cutoff_decideg", std::to_string(std::lround(spec.controller.limits.fall_cutoff_rad * rad_to_decideg)));
   d.set("rearm_tilt_decideg", std::to_string(std::lround(spec.controller.limits.rearm_tilt_rad * rad_to_decideg)));
   d.set("rearm_hold_ms", std::to_string(kRearmHoldMs));

@@ -342,7 +342,7 @@ constexpr double kRawBiasTolerance = 0.3;
 // within the spec's fixed-point tilt budget of the double one.
 double attitude_tolerance_deg(const FaultContext& c) {
   constexpr double msp_attitude_resolution_deg = 0.1;
-  return 2 * (msp_attitude_resolution_deg + c.spec.fixed_point.tilt_error_budget_rad * 180 / pi);
+  return 2 * (msp_attitude_resolution_deg + degrees_from_radians(c.spec.fixed_point.tilt_error_budget_rad));
 }
 
 struct BiasTimes {
@@ -357,7 +357,7 @@ PilSetup gyro_bias_run(const FaultContext& c, double extra_dps) {
   const BiasTimes t = bias_times(c);
   PilSetup s{c.spec, stand_options(t.seconds)};
   Mpu6050Faults f;
-  f.extra_gyro_bias_rad_s[1] = extra_dps * pi / 180;
+  f.extra_gyro_bias_rad_s[1] = radians_from_degrees(extra_dps);
   s.options.sensor_faults.push_back({0, f});
   poll_status(s.options, 0.05, t.seconds, 5 * kStatusPoll_s);
   s.options.uart.push_back({t.attitude_at_s, msp_request(kMspAttitude)});
@@ -442,7 +442,7 @@ FallTimes fall_times(const FaultContext& c, const PilRun& run, double fallen_ang
   FallTimes f;
   f.armed = first_enabled(run);
   if (f.armed < 0) return f;
-  const double cutoff_rad = c.constants.at("kFallCutoffDecideg") * 0.1 * pi / 180;
+  const double cutoff_rad = radians_from_degrees(c.constants.at("kFallCutoffDecideg") * 0.1);
   for (const PilSample& s : run.trajectory)
     if (s.avr_time_s > f.armed && std::fabs(s.tilt_rad) > cutoff_rad) {
       f.crossed = s.avr_time_s;
@@ -466,11 +466,11 @@ FallTimes fall_times(const FaultContext& c, const PilRun& run, double fallen_ang
 // stays within the impact's overshoot of the lying tilt, and at the run's end
 // it lies there still.
 void expect_lying(const FaultContext& c, const PilRun& run, double floor_s, Checks& k) {
-  const double lying_deg = lying_tilt_rad(c.spec) * 180 / pi;
+  const double lying_deg = degrees_from_radians(lying_tilt_rad(c.spec));
   double peak_deg = 0;
   for (const PilSample& s : run.trajectory)
-    if (s.avr_time_s >= floor_s) peak_deg = std::max(peak_deg, std::fabs(s.tilt_rad) * 180 / pi);
-  const double end_deg = std::fabs(run.trajectory.back().tilt_rad) * 180 / pi;
+    if (s.avr_time_s >= floor_s) peak_deg = std::max(peak_deg, degrees_from_radians(std::fabs(s.tilt_rad)));
+  const double end_deg = degrees_from_radians(std::fabs(run.trajectory.back().tilt_rad));
   k.lt(fmt::format("|tilt| on the floor (deg) within the lying tilt {:.1f} + 2", lying_deg), peak_deg, lying_deg + 2);
   k.near("|tilt| at the end (deg): lying", end_deg, lying_deg, 1.0);
   k.note(fmt::format("lying at {:.1f} deg at the end (at most {:.1f})", end_deg, peak_deg));

@@ -77,7 +77,7 @@ std::vector<SilRun> make_sil_runs(const ControllerDesign& design, size_t total_s
   auto i16 = [](double x) { return static_cast<int16_t>(std::clamp(std::lround(x), -32768L, 32767L)); };
   const InputDomain dom = input_domain(design);
   const bool dc = design.structure == ControllerStructure::cascade_with_motor_speed_pid;
-  const double g_lsb = 9.80665 / design.accel_m_s2_per_lsb;
+  const double g_lsb = standard_gravity_m_s2 / design.accel_m_s2_per_lsb;
   const int64_t delta_max = dc ? dom.encoder_delta_limit : 0;
   const char* kinds[] = {"balancing", "balancing", "full_scale_random", "extremes"};
   std::vector<SilRun> runs;

@@ -10,8 +10,8 @@ PeerConversion convert_peer_defaults(const PeerFirmwareDefaults& p, double wheel
   const double steps_per_s_per_unit = p.step_timer_hz / p.ticks_per_step_at_unit_speed;
   const double wheel_rad_per_step = 2 * pi / (p.full_steps_per_rev * p.microsteps);
   c.wheel_rad_s_per_speed_unit = steps_per_s_per_unit * wheel_rad_per_step;
-  c.rad_per_angle_unit = pi / 180 / p.angle_units_per_deg;
-  c.rad_s_per_gyro_lsb = pi / 180 / p.gyro_lsb_per_dps;
+  c.rad_per_angle_unit = radians_per_degree / p.angle_units_per_deg;
+  c.rad_s_per_gyro_lsb = radians_per_degree / p.gyro_lsb_per_dps;
 
   c.max_wheel_speed_rad_s = p.max_speed_units * c.wheel_rad_s_per_speed_unit;
   c.max_wheel_accel_rad_s2 = p.max_accel_units_per_loop * c.wheel_rad_s_per_speed_unit / p.loop_period_s;

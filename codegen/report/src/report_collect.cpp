@@ -11,7 +11,7 @@
 namespace upright::report {
 
 namespace {
-constexpr double kDeg = 180 / pi;
+constexpr double kDeg = degrees_per_radian;
 }
 
 std::vector<NamedValue> gain_rows(const RobotSpec& spec, const CascadeGains& g) {

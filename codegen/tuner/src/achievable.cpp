@@ -56,7 +56,7 @@ struct MetricRequirement {
 };
 
 std::vector<MetricRequirement> metric_requirements() {
-  const double deg = 180 / pi;
+  const double deg = degrees_per_radian;
   auto fraction_of_limit = [](double sv, double v) { return sv * (1 + v); };  // value = x / limit - 1
   auto fraction_short = [](double sv, double v) { return sv * (1 - v); };     // value = 1 - x / limit
   auto shortest_scenario = [](RobotSpec& s) {
@@ -137,7 +137,7 @@ ScenarioSize scenario_size(const RobotSpec& spec, size_t i) {
   const Scenario& sc = spec.requirements.scenarios[i];
   const std::string at = fmt::format("requirements.scenarios[{}].", i);
   if (sc.initial_tilt_rad != 0)
-    return {i, at + "initial_tilt_deg", sc.initial_tilt_rad * 180 / pi,
+    return {i, at + "initial_tilt_deg", degrees_from_radians(sc.initial_tilt_rad),
             [i](RobotSpec& s, double f) { s.requirements.scenarios[i].initial_tilt_rad *= f; }};
   if (sc.push_N_s != 0)
     return {i, at + "push_N_s", sc.push_N_s, [i](RobotSpec& s, double f) { s.requirements.scenarios[i].push_N_s *= f; }};

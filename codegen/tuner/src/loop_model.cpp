@@ -616,7 +616,7 @@ LoopMargins ClosedLoop::margins() const {
       const std::complex<double> Lc = L[i - 1] + t * (L[i] - L[i - 1]);
       const double fc = f[i - 1] + t * (f[i] - f[i - 1]);
       const double phase_margin = std::abs(std::arg(-Lc));  // distance from -1 in phase, rad
-      pm = std::min(pm, phase_margin * 180 / pi);
+      pm = std::min(pm, degrees_from_radians(phase_margin));
       const double delay = phase_margin / (2 * pi * fc);
       if (delay < dm) {
         dm = delay;

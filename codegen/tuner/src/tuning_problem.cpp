@@ -163,8 +163,8 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
       fmt::format("peak wheel acceleration {:.0f} rad/s^2 at {}, limit {:.0f}", peak_accel, accel_at,
                   design.max_wheel_accel_rad_s2));
   add(e.constraints, "tilt_setpoint", peak_setpoint / design.tilt_setpoint_limit_rad - 1,
-      fmt::format("peak tilt set-point {:.2f} deg at {}, limit {:.2f}", peak_setpoint * 180 / pi, setpoint_at,
-                  design.tilt_setpoint_limit_rad * 180 / pi));
+      fmt::format("peak tilt set-point {:.2f} deg at {}, limit {:.2f}", degrees_from_radians(peak_setpoint), setpoint_at,
+                  degrees_from_radians(design.tilt_setpoint_limit_rad)));
   add(e.constraints, "overshoot", overshoot / (kHeadroom * std::max(1e-9, req.max_overshoot_fraction)) - 1,
       fmt::format("overshoot {:.0f}% at {}, allowed {:.0f}% ({:.0f}% of the spec's {:.0f}%)", 100 * overshoot,
                   overshoot_at, 100 * kHeadroom * req.max_overshoot_fraction, 100 * kHeadroom,
@@ -181,8 +181,8 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
   e.metrics.crossover_hz = mg.crossover_hz;
   add(e.constraints, "gain_margin", 1 - mg.gain_margin_db / std::max(1e-9, req.min_gain_margin_db),
       fmt::format("gain margin {:.2f} dB, required {:.2f}", mg.gain_margin_db, req.min_gain_margin_db));
-  add(e.constraints, "phase_margin", 1 - mg.phase_margin_deg / std::max(1e-9, req.min_phase_margin_rad * 180 / pi),
-      fmt::format("phase margin {:.1f} deg, required {:.1f}", mg.phase_margin_deg, req.min_phase_margin_rad * 180 / pi));
+  add(e.constraints, "phase_margin", 1 - mg.phase_margin_deg / std::max(1e-9, degrees_from_radians(req.min_phase_margin_rad)),
+      fmt::format("phase margin {:.1f} deg, required {:.1f}", mg.phase_margin_deg, degrees_from_radians(req.min_phase_margin_rad)));
   add(e.constraints, "delay_margin", 1 - mg.delay_margin_s / std::max(1e-9, req.min_delay_margin_s),
       fmt::format("delay margin {:.2f} ms, required {:.2f}", 1e3 * mg.delay_margin_s, 1e3 * req.min_delay_margin_s));
   // Sensor noise through the loop, as a step-rate (or duty) RMS.

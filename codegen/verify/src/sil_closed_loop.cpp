@@ -191,8 +191,8 @@ std::string envelope_note(const TiltComparison& c) {
   if (!c.ill_posed) return "";
   return fmt::format("MIL's noise seeds part by {:.3f} deg; over {:.2f} s windows one leaves the others' envelope "
                      "by {:.4f} deg, SIL leaves theirs by {:.4f} deg",
-                     c.noise_spread_rad * 180 / pi, c.window_s, c.mil_outside_others_rad * 180 / pi,
-                     c.outside_envelope_rad * 180 / pi);
+                     degrees_from_radians(c.noise_spread_rad), c.window_s, degrees_from_radians(c.mil_outside_others_rad),
+                     degrees_from_radians(c.outside_envelope_rad));
 }
 
 }  // namespace upright::verify

@@ -9,7 +9,7 @@ namespace upright {
 
 namespace {
 
-constexpr double kGravity_m_s2 = 9.80665;
+constexpr double kGravity_m_s2 = standard_gravity_m_s2;
 
 // Pin mobilizers turn about their frames' z axis; this frame puts that axis
 // along the parent's +y (the axle), so positive angles lean or roll forward.

@@ -13,8 +13,7 @@ using namespace mpu6050;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadPerDeg = kPi / 180.0;
+constexpr double kRadPerDeg = radians_per_degree;
 
 std::int16_t to_counts(double lsb) {
   // Round half up, then saturate at the int16 limits as the chip does.

@@ -15,8 +15,6 @@ namespace upright::mpu6050 {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 struct TableRow {
   double bandwidth_hz;
   double delay_ms;
@@ -38,13 +36,13 @@ double magnitude_squared(double a, double c, double omega) {
 
 // -3 dB frequency; both stages are monotonic low-passes, so bisection works.
 double bandwidth_hz(double a, double c, double rate_hz) {
-  if (magnitude_squared(a, c, kPi) >= 0.5) return 0.5 * rate_hz;
-  double lo = 0, hi = kPi;
+  if (magnitude_squared(a, c, pi) >= 0.5) return 0.5 * rate_hz;
+  double lo = 0, hi = pi;
   for (int i = 0; i < 52; ++i) {
     const double mid = 0.5 * (lo + hi);
     (magnitude_squared(a, c, mid) > 0.5 ? lo : hi) = mid;
   }
-  return 0.5 * (lo + hi) * rate_hz / (2 * kPi);
+  return 0.5 * (lo + hi) * rate_hz / (2 * pi);
 }
 
 // For a given pure delay D and weight c, the alpha that makes the DC group

@@ -8,7 +8,7 @@ namespace upright {
 
 namespace {
 constexpr double g0 = standard_gravity_m_s2;
-constexpr double deg = pi / 180.0;
+constexpr double deg = radians_per_degree;
 }  // namespace
 
 double ImuSpec::gyro_lsb_per_dps() const {

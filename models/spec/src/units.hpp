@@ -13,9 +13,9 @@ inline constexpr yaml::Unit kg_m2{1.0};
 inline constexpr yaml::Unit s{1.0};
 inline constexpr yaml::Unit ms{1e-3};
 inline constexpr yaml::Unit hz{1.0};
-inline constexpr yaml::Unit deg{upright::pi / 180.0};
-inline constexpr yaml::Unit dps{upright::pi / 180.0};           // deg/s -> rad/s
-inline constexpr yaml::Unit dps2{upright::pi / 180.0};          // deg/s^2 -> rad/s^2
+inline constexpr yaml::Unit deg{upright::radians_per_degree};
+inline constexpr yaml::Unit dps{upright::radians_per_degree};           // deg/s -> rad/s
+inline constexpr yaml::Unit dps2{upright::radians_per_degree};          // deg/s^2 -> rad/s^2
 inline constexpr yaml::Unit rps{2.0 * upright::pi};             // rev/s -> rad/s
 inline constexpr yaml::Unit mg{1e-3 * standard_gravity_m_s2};        // milli-g -> m/s^2
 inline constexpr yaml::Unit ug{1e-6 * standard_gravity_m_s2};        // micro-g -> m/s^2

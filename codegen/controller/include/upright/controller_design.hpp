@@ -46,7 +46,7 @@ struct ControllerDesign {
   int link_timeout_steps = 0;         // drive commands expire after this many control steps
   // Link command scaling.
   double speed_command_m_s_per_unit = 1e-3;       // commands arrive in mm/s
-  double turn_command_rad_s_per_unit = pi / 180;  // and deg/s
+  double turn_command_rad_s_per_unit = radians_per_degree;  // and deg/s
   // Complementary-filter blend and first-order low-pass coefficients, per step.
   double filter_alpha() const { return gains.filter_time_constant_s / (gains.filter_time_constant_s + period_s); }
   double rate_lowpass_beta() const { return lowpass_beta(gains.rate_lowpass_hz); }

@@ -65,7 +65,7 @@ struct PlantOptions {
   // upright::lying_tilt_rad; false: the chassis passes through the floor and
   // the body swings about the axle as a pendulum (the energy checks).
   bool chassis_contact = true;
-  double fallen_angle_rad = 80.0 * 3.14159265358979323846 / 180.0;
+  double fallen_angle_rad = radians_from_degrees(80.0);
   PlantIntegrator integrator = PlantIntegrator::semi_explicit_euler_fixed;
   double max_step_s = 1e-3;       // fixed-step integrators: the largest step (each control interval is
                                   // split into equal steps no longer than this)

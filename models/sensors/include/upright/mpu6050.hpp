@@ -92,7 +92,7 @@ inline constexpr std::uint8_t kWhoAmIValue = 0x68;
 inline constexpr std::uint8_t kPowerOnPwrMgmt1 = 0x40;      // asleep after reset
 
 inline constexpr std::size_t kOutputImageBytes = 14;  // 0x3B .. 0x48
-inline constexpr double kStandardGravity_m_s2 = 9.80665;
+inline constexpr double kStandardGravity_m_s2 = standard_gravity_m_s2;
 inline constexpr double kBaseClock_hz = 8000;  // the fastest internal rate; ticks are counted in it
 inline constexpr double kTempLsbPerDegC = 340;
 inline constexpr double kTempOffsetDegC = 36.53;

@@ -9,10 +9,9 @@
 #include <string>
 #include <vector>
 
-namespace upright {
+#include "upright/physical_constants.hpp"
 
-inline constexpr double pi = 3.14159265358979323846;
-inline constexpr double standard_gravity_m_s2 = 9.80665;
+namespace upright {
 
 struct BodySpec {
   double mass_kg = 0;             // everything that pitches with the chassis
