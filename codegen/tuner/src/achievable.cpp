@@ -127,7 +127,6 @@ std::string number_text(double x) { return fmt::format("{:.6g}", x); }
 
 // A scenario's size: its initial tilt, push or speed step, and how to scale it.
 struct ScenarioSize {
-  size_t index;
   std::string key_path;  // e.g. "requirements.scenarios[0].initial_tilt_deg"
   double spec_value;     // in the key's unit
   std::function<void(RobotSpec&, double)> scale;
@@ -137,11 +136,11 @@ ScenarioSize scenario_size(const RobotSpec& spec, size_t i) {
   const Scenario& sc = spec.requirements.scenarios[i];
   const std::string at = fmt::format("requirements.scenarios[{}].", i);
   if (sc.initial_tilt_rad != 0)
-    return {i, at + "initial_tilt_deg", degrees_from_radians(sc.initial_tilt_rad),
+    return {at + "initial_tilt_deg", degrees_from_radians(sc.initial_tilt_rad),
             [i](RobotSpec& s, double f) { s.requirements.scenarios[i].initial_tilt_rad *= f; }};
   if (sc.push_N_s != 0)
-    return {i, at + "push_N_s", sc.push_N_s, [i](RobotSpec& s, double f) { s.requirements.scenarios[i].push_N_s *= f; }};
-  return {i, at + "speed_step_m_s", sc.speed_step_m_s,
+    return {at + "push_N_s", sc.push_N_s, [i](RobotSpec& s, double f) { s.requirements.scenarios[i].push_N_s *= f; }};
+  return {at + "speed_step_m_s", sc.speed_step_m_s,
           [i](RobotSpec& s, double f) { s.requirements.scenarios[i].speed_step_m_s *= f; }};
 }
 
@@ -184,8 +183,7 @@ class Analysis {
   TuningProblem problem_;
   const std::vector<MetricRequirement> metrics_ = metric_requirements();  // the first entries of the table
   std::vector<double> relative_changes_;  // per requirement: the relaxation's size (inf: not reachable)
-  CascadeGains last_gains_;               // tightest()'s design
-  DesignEvaluation last_evaluation_;      // and its evaluation on tightest()'s base
+  DesignEvaluation last_evaluation_;      // tightest()'s design, evaluated on its base
   const std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
 };
 
@@ -229,7 +227,6 @@ std::optional<double> Analysis::tightest(const RobotSpec& base, const std::vecto
   budget.in_all = kReachEvaluations;
   const TuningProblem problem(base);
   const CascadeGains gains = compass_search(problem, t.gains, holding_the_others(groups), budget, evaluations);
-  last_gains_ = gains;
   last_evaluation_ = problem.evaluate(gains);
   const Split s = split(last_evaluation_, groups);
   if (s.outside > kFeasibilityTolerance) {
