@@ -81,7 +81,7 @@ int cheap_shift(int s) {
 
 // A value flowing through the step: range of the fixed-point value (SI),
 // error bound against the reference (SI), and its format.
-struct Val {
+struct BoundedValue {
   double lo = 0, hi = 0, err = 0;
   Format f;
   double mag() const { return amax(lo, hi); }
@@ -90,7 +90,15 @@ struct Val {
 
 // The two products of the template: mul_hi (x int32 x k int32 / 2^32, at
 // most 3 below exact) and mul16_hi (x int16 x k int32 / 2^16, the exact floor).
-enum class Mul { hi32, hi16 };
+enum class ProductWidth { hi32, hi16 };
+
+// Where a clamp's limit constant is declared: at the clamp (k<name>), or by
+// the block the limit belongs to (the clamp rounds the limit to its format).
+enum class LimitConstant { declared_here, declared_elsewhere };
+
+// Whether a recorded signal comes out of a declared saturation site (a
+// clamp, a slew, an input limit).
+enum class Saturation { never, at_a_site };
 
 // Whether a product has a k<name>Form and who picks it. The half and narrow
 // forms floor their input: a bias of up to 2^16 raw that a one-step bound
@@ -104,8 +112,8 @@ enum class Form {
   wide_integrated,  // always wide: it feeds an integrator
 };
 
-Val symmetric(const Format& f, double mag) {
-  Val v;
+BoundedValue symmetric(const Format& f, double mag) {
+  BoundedValue v;
   v.f = f;
   v.hi = mag;
   v.lo = -mag;
@@ -146,19 +154,19 @@ class Analyser {
   // template's product(x, k, k<name>Form) of an int32 x, in the form forms_
   // gives it (wide by default): the half and narrow forms take floor(x /
   // 2^16), an input lowered by less than 2^16 raw.
-  Val product(const std::string& name, Mul kind, const Val& x_in, double c, const Format& out, const std::string& what,
+  BoundedValue product(const std::string& name, ProductWidth kind, const BoundedValue& x_in, double c, const Format& out, const std::string& what,
               const std::string& runtime_field = "", Form choice = Form::fixed) {
     const bool runtime = !runtime_field.empty();
     const double gmax = runtime ? max_gain_percent / 100.0 : 1.0;
     ProductForm form = ProductForm::wide;
     const bool has_form = choice != Form::fixed;
-    if (has_form && kind != Mul::hi32) throw std::logic_error(name + ": only an int32 input's product has a form");
+    if (has_form && kind != ProductWidth::hi32) throw std::logic_error(name + ": only an int32 input's product has a form");
     if (choice == Form::chosen) {
       plan_.narrowable_products.push_back(name);
       const auto it = forms_.find(name);
       if (it != forms_.end()) form = it->second;
     }
-    Val x = x_in;
+    BoundedValue x = x_in;
     if (form != ProductForm::wide) {
       const double dropped = 65536 * x.f.lsb();
       x.lo -= dropped;
@@ -166,11 +174,11 @@ class Analyser {
     }
     // x k / 2^base: mul_hi 32, mul16_hi 16 (the half form's floor(x / 2^16)
     // times k / 2^16 is x k / 2^32), mul_ss 16 with a 16-bit k.
-    const int base = kind == Mul::hi16 || form == ProductForm::narrow ? 16 : 32;
+    const int base = kind == ProductWidth::hi16 || form == ProductForm::narrow ? 16 : 32;
     const double k_limit = form == ProductForm::narrow ? 32768.0 : two31;
-    if (kind == Mul::hi16 && x.raw_mag() > 32768.5)
+    if (kind == ProductWidth::hi16 && x.raw_mag() > 32768.5)
       throw FixedPointError(fmt::format("{}: input does not fit int16 ({:.6g} raw)", name, x.raw_mag()));
-    if (kind == Mul::hi32 && x_in.raw_mag() > two31 - 2)
+    if (kind == ProductWidth::hi32 && x_in.raw_mag() > two31 - 2)
       throw FixedPointError(fmt::format("{}: input does not fit int32", name));
     const double r = c * x.f.lsb() / out.lsb();
     int s = 24;
@@ -188,10 +196,10 @@ class Analyser {
     const double gain_err = runtime ? 2.0 * k_si : std::fabs(quantised - c);
     // Below the exact product of the (floored) input: mul_hi by at most 3,
     // mul16_hi by its floor (under 1), mul_ss not at all.
-    const double e_mul = form == ProductForm::narrow ? 0.0 : kind == Mul::hi32 && form == ProductForm::wide ? 3.0 : 1.0;
+    const double e_mul = form == ProductForm::narrow ? 0.0 : kind == ProductWidth::hi32 && form == ProductForm::wide ? 3.0 : 1.0;
     const double rnd_raw = s > 0 ? e_mul * std::ldexp(1.0, -s) + 1.0 : e_mul * std::ldexp(1.0, -s);
     const double c_max = std::fabs(c) * gmax + gain_err;
-    Val v;
+    BoundedValue v;
     v.f = out;
     v.hi = c_max * x.mag() + rnd_raw * out.lsb();
     v.lo = -v.hi;
@@ -200,7 +208,7 @@ class Analyser {
     if (v.raw_mag() > two31 - 2)
       throw FixedPointError(fmt::format("{}: product {:.6g} does not fit int32 at 2^-{} {}", name, v.mag(), out.frac,
                                         out.unit_name));
-    const char* how = kind == Mul::hi16                 ? "mul16_hi(x, k)"
+    const char* how = kind == ProductWidth::hi16                 ? "mul16_hi(x, k)"
                       : form == ProductForm::wide ? "mul_hi(x, k)"
                       : form == ProductForm::half ? "mul16_hi(hi16(x), k)"
                                                   : "mul_ss(hi16(x), k)";
@@ -244,19 +252,20 @@ class Analyser {
   }
 
   // clamp(x, +-limit) at a declared site (1-Lipschitz: the error passes).
-  Val clamp(const std::string& name, const Val& x, double limit, const std::string& what, bool new_constant = true) {
-    const double lq = new_constant ? limit_constant(name, limit, x.f, what)
-                                   : std::llround(limit / x.f.lsb()) * x.f.lsb();
+  BoundedValue clamp(const std::string& name, const BoundedValue& x, double limit, const std::string& what,
+                     LimitConstant constant = LimitConstant::declared_here) {
+    const double lq = constant == LimitConstant::declared_here ? limit_constant(name, limit, x.f, what)
+                                                                : std::llround(limit / x.f.lsb()) * x.f.lsb();
     declare_site(name);
-    Val v = x;
+    BoundedValue v = x;
     v.lo = std::clamp(x.lo, -lq, lq);
     v.hi = std::clamp(x.hi, -lq, lq);
     v.err = x.err + std::fabs(lq - limit);
     return v;
   }
 
-  static Val add(const Val& a, const Val& b, double sign) {
-    Val v;
+  static BoundedValue add(const BoundedValue& a, const BoundedValue& b, double sign) {
+    BoundedValue v;
     v.f = a.f;
     if (sign > 0) {
       v.lo = a.lo + b.lo;
@@ -270,7 +279,7 @@ class Analyser {
   }
 
   // A value held in an int32: its range must fit.
-  void check_fits(const std::string& name, const Val& v) const {
+  void check_fits(const std::string& name, const BoundedValue& v) const {
     if (v.raw_mag() > two31 - 2)
       throw FixedPointError(fmt::format("{}: range +-{:.6g} does not fit int32 at 2^-{} {}", name, v.mag(), v.f.frac,
                                         v.f.unit_name));
@@ -278,14 +287,14 @@ class Analyser {
 
   // A sum formed in an int32 before its clamp: each term fitting is not
   // enough, the sum must fit too.
-  Val sum(const std::string& name, const Val& a, const Val& b, double sign) const {
-    const Val v = add(a, b, sign);
+  BoundedValue sum(const std::string& name, const BoundedValue& a, const BoundedValue& b, double sign) const {
+    const BoundedValue v = add(a, b, sign);
     check_fits(name, v);
     return v;
   }
 
-  Signal& record(const std::string& name, const std::string& block, const std::string& si_unit, const Val& v,
-                 ErrorKind kind, bool saturates = false) {
+  Signal& record(const std::string& name, const std::string& block, const std::string& si_unit, const BoundedValue& v,
+                 ErrorKind kind, Saturation saturation = Saturation::never) {
     check_fits(name, v);
     Signal s;
     s.name = name;
@@ -296,7 +305,7 @@ class Analyser {
     s.format = v.f;
     s.error = v.err > 0 ? v.err + reference_relative_slack * (v.mag() + 1) : 0.0;
     s.kind = v.err > 0 ? kind : ErrorKind::exact;
-    s.saturates = saturates;
+    s.saturates = saturation == Saturation::at_a_site;
     plan_.signals.push_back(s);
     return plan_.signals.back();
   }
@@ -307,7 +316,7 @@ class Analyser {
   void command_block();
   void encoder_block();
   void control_blocks();
-  Val lowpass(const std::string& name, const Val& in, double beta, const std::string& what);
+  BoundedValue lowpass(const std::string& name, const BoundedValue& in, double beta, const std::string& what);
 
   const RobotSpec& spec_;
   const ControllerDesign& d_;
@@ -315,7 +324,7 @@ class Analyser {
   const std::map<std::string, ProductForm> forms_;
   FixedPointPlan plan_;
   Format angle_, rate_, wheel_, setpoint_, duty_, step_rate_;
-  Val measured_, tilt_, tilt_rate_, speed_command_, turn_command_, wheel_left_, wheel_right_;
+  BoundedValue measured_, tilt_, tilt_rate_, speed_command_, turn_command_, wheel_left_, wheel_right_;
   double tilt_error_steady_ = 0;
 };
 
@@ -357,10 +366,10 @@ void Analyser::tilt_block() {
   const Format ext{32, angle_.frac + tilt_extension_bits, 1.0, "rad"};
   const double tilt_bound = pi + k_rate * 65535 * lsb_g / b + 0.01;
   // step = shift(mul_hi(measured - tilt, kFilterBlend), s) + mul16_hi(gyro, kRateToTilt) - bias_to_tilt
-  const Val diff = symmetric(angle_, pi + tilt_bound + 2 * angle_.lsb());
-  const Val blend = product("FilterBlend", Mul::hi32, diff, b, ext, "(1 - alpha) per step");
-  const Val gyro = symmetric({16, 0, lsb_g, "gyro LSB"}, 32768 * lsb_g);
-  const Val gyro_share = product("RateToTilt", Mul::hi16, gyro, k_rate, ext, "rad per rad/s (alpha dt)");
+  const BoundedValue diff = symmetric(angle_, pi + tilt_bound + 2 * angle_.lsb());
+  const BoundedValue blend = product("FilterBlend", ProductWidth::hi32, diff, b, ext, "(1 - alpha) per step");
+  const BoundedValue gyro = symmetric({16, 0, lsb_g, "gyro LSB"}, 32768 * lsb_g);
+  const BoundedValue gyro_share = product("RateToTilt", ProductWidth::hi16, gyro, k_rate, ext, "rad per rad/s (alpha dt)");
   // The gains the integers represent, and what they miss.
   auto constant = [&](const std::string& n) {
     for (const auto& c : plan_.constants)
@@ -381,7 +390,7 @@ void Analyser::tilt_block() {
   const double m_inv = pi + angle_.lsb() + (kq * rate_max + rnd_step) / bq;
   if (m_inv > tilt_bound)
     throw FixedPointError(fmt::format("tilt: filter invariant {:.6g} exceeds its bound {:.6g}", m_inv, tilt_bound));
-  const Val step = symmetric(ext, bq * (pi + m_inv + angle_.lsb()) + kq * rate_max + 4 * ext.lsb());
+  const BoundedValue step = symmetric(ext, bq * (pi + m_inv + angle_.lsb()) + kq * rate_max + 4 * ext.lsb());
   check_fits("tilt_step", step);
   // Steady error: e' = (1 - bq) e + bq e_meas + |bq - b||diff| + |kq - k||rate| + rounding.
   const double per_step = bq * measured_.err + std::fabs(bq - b) * (pi + m_inv + measured_.err) +
@@ -405,11 +414,11 @@ void Analyser::tilt_block() {
 
 // y' = y + shift(mul_hi(x - y, k), s): a first-order low-pass whose floors
 // and gain rounding stay bounded (contracting, gain 1 at DC).
-Val Analyser::lowpass(const std::string& name, const Val& in, double beta, const std::string& what) {
-  Val out = in;
-  Val diff = symmetric(in.f, in.hi - in.lo + 16 * in.f.lsb());
+BoundedValue Analyser::lowpass(const std::string& name, const BoundedValue& in, double beta, const std::string& what) {
+  BoundedValue out = in;
+  BoundedValue diff = symmetric(in.f, in.hi - in.lo + 16 * in.f.lsb());
   if (diff.raw_mag() > two31 - 2) diff = symmetric(in.f, (in.hi - in.lo) * (1 + 1e-12));  // the exact difference
-  const Val p = product(name, Mul::hi32, diff, beta, in.f, what);
+  const BoundedValue p = product(name, ProductWidth::hi32, diff, beta, in.f, what);
   const double k = static_cast<double>(plan_.constants[plan_.constants.size() - 2].value);
   const int s = static_cast<int>(plan_.constants.back().value);
   const double bq = k / std::ldexp(1.0, 32 + s);
@@ -426,7 +435,7 @@ void Analyser::rate_block() {
   rate_ = {32, rate_frac, lsb_g, "gyro LSB"};
   const double bias_max = input_domain(d_).gyro_bias_q8_limit / 256.0 * lsb_g;
   // rate = gyro x 2^14 - bias_q8 x 2^6: exact, in exactly this range.
-  Val rate;
+  BoundedValue rate;
   rate.f = rate_;
   rate.lo = -(32768.0 * lsb_g + bias_max);
   rate.hi = 32767.0 * lsb_g + bias_max;
@@ -449,16 +458,16 @@ void Analyser::command_block() {
     add_constant("k" + name, "int16_t", l, "link units: held here before scaling");
     return symmetric({16, 0, unit, ""}, static_cast<double>(l) * unit);
   };
-  Val in_speed = input_limit("SpeedCommandInputLimit", d_.max_speed_m_s, d_.speed_command_m_s_per_unit);
+  BoundedValue in_speed = input_limit("SpeedCommandInputLimit", d_.max_speed_m_s, d_.speed_command_m_s_per_unit);
   in_speed.f.unit_name = "mm/s";
-  Val in_turn = input_limit("TurnCommandInputLimit", d_.max_turn_rate_rad_s, d_.turn_command_rad_s_per_unit);
+  BoundedValue in_turn = input_limit("TurnCommandInputLimit", d_.max_turn_rate_rad_s, d_.turn_command_rad_s_per_unit);
   in_turn.f.unit_name = "deg/s";
-  speed_command_ = clamp("MaxSpeedCommand", product("SpeedCommandScale", Mul::hi16, in_speed, 1.0, speed_f, "per mm/s"),
+  speed_command_ = clamp("MaxSpeedCommand", product("SpeedCommandScale", ProductWidth::hi16, in_speed, 1.0, speed_f, "per mm/s"),
                          d_.max_speed_m_s, "m/s");
-  turn_command_ = clamp("MaxTurnCommand", product("TurnCommandScale", Mul::hi16, in_turn, 1.0, turn_f, "per deg/s"),
+  turn_command_ = clamp("MaxTurnCommand", product("TurnCommandScale", ProductWidth::hi16, in_turn, 1.0, turn_f, "per deg/s"),
                         d_.max_turn_rate_rad_s, "rad/s");
-  record("speed_command", "command", "m/s", speed_command_, ErrorKind::one_step, true).is_state = true;
-  record("turn_command", "command", "rad/s", turn_command_, ErrorKind::one_step, true).is_state = true;
+  record("speed_command", "command", "m/s", speed_command_, ErrorKind::one_step, Saturation::at_a_site).is_state = true;
+  record("turn_command", "command", "rad/s", turn_command_, ErrorKind::one_step, Saturation::at_a_site).is_state = true;
   add_constant("kLinkTimeoutSteps", "uint16_t", d_.link_timeout_steps,
                fmt::format("{:.6g} s at {:.6g} Hz", d_.link_timeout_steps * d_.period_s, 1.0 / d_.period_s));
 }
@@ -469,9 +478,9 @@ void Analyser::encoder_block() {
   if (dom.encoder_delta_limit > 32767) throw FixedPointError("encoder delta: more than 32767 counts per step");
   declare_site("EncoderDelta");
   add_constant("kMaxEncoderDelta", "int32_t", dom.encoder_delta_limit, "counts per control step (4 x no-load speed)");
-  const Val delta = symmetric({16, 0, 1.0 / (d_.counts_per_rad * d_.period_s), "count/step"},
+  const BoundedValue delta = symmetric({16, 0, 1.0 / (d_.counts_per_rad * d_.period_s), "count/step"},
                               dom.encoder_delta_limit / (d_.counts_per_rad * d_.period_s));
-  const Val in = product("EncoderToWheel", Mul::hi16, delta, 1.0, wheel_, "per count/step");
+  const BoundedValue in = product("EncoderToWheel", ProductWidth::hi16, delta, 1.0, wheel_, "per count/step");
   wheel_left_ = lowpass("WheelLowpass", in, d_.wheel_speed_lowpass_beta(), "beta per step");
   wheel_right_ = wheel_left_;
   record("wheel_speed_left", "encoder_speed", "rad/s", wheel_left_, ErrorKind::free_running).is_state = true;
@@ -484,7 +493,7 @@ void Analyser::control_blocks() {
   const double w_max = d_.max_wheel_speed_rad_s;
   const double r = d_.wheel_radius_m;
   // Speed PI in wheel units: error = command/r - wheel rate - tilt rate (rad/s).
-  Val wheel;
+  BoundedValue wheel;
   if (plan_.dc_motor) {
     wheel = add(wheel_left_, wheel_right_, +1);
     wheel.lo *= 0.5;
@@ -493,14 +502,14 @@ void Analyser::control_blocks() {
   } else {
     wheel = symmetric(wheel_, w_max);  // the set-point of the last step: a common state
   }
-  const Val tilt_w = product("TiltRateToWheel", Mul::hi32, tilt_rate_, 1.0, wheel_, "rad/s per rad/s", "", Form::wide_integrated);
-  Val cmd = speed_command_;
+  const BoundedValue tilt_w = product("TiltRateToWheel", ProductWidth::hi32, tilt_rate_, 1.0, wheel_, "rad/s per rad/s", "", Form::wide_integrated);
+  BoundedValue cmd = speed_command_;
   cmd.f = wheel_;
   cmd.lo /= r;
   cmd.hi /= r;
   cmd.err /= r;
-  Val speed_error = add(add(cmd, wheel, -1), tilt_w, -1);
-  Val speed_error_si = speed_error;
+  BoundedValue speed_error = add(add(cmd, wheel, -1), tilt_w, -1);
+  BoundedValue speed_error_si = speed_error;
   speed_error_si.lo *= r;
   speed_error_si.hi *= r;
   speed_error_si.err *= r;
@@ -510,64 +519,64 @@ void Analyser::control_blocks() {
   // The set-point format holds the P term before its clamp, at the largest gain.
   const double kp_term = g.speed_kp * r * max_gain_percent / 100.0 * speed_error.mag();
   setpoint_ = format("rad", 1.0, (sp_limit + kp_term) * 1.01, "tilt_setpoint");
-  const Val integ = symmetric(setpoint_, sp_limit);
-  const Val integ_new = clamp(
+  const BoundedValue integ = symmetric(setpoint_, sp_limit);
+  const BoundedValue integ_new = clamp(
       "TiltSetpointLimit",
       sum("speed_integral_sum", integ,
-          product("SpeedKi", Mul::hi32, speed_error, g.speed_ki * dt * r, setpoint_, "rad per wheel rad/s (ki dt r)", "speed_ki", Form::wide_integrated),
+          product("SpeedKi", ProductWidth::hi32, speed_error, g.speed_ki * dt * r, setpoint_, "rad per wheel rad/s (ki dt r)", "speed_ki", Form::wide_integrated),
           +1),
       sp_limit, "rad");
-  record("speed_integral", "speed_loop", "rad", integ_new, ErrorKind::one_step, true).is_state = true;
-  const Val sp_sum =
-      sum("tilt_setpoint_sum", product("SpeedKp", Mul::hi32, speed_error, g.speed_kp * r, setpoint_, "rad per wheel rad/s (kp r)", "speed_kp", Form::chosen), integ_new, +1);
-  const Val sp = clamp("TiltSetpoint", sp_sum, sp_limit, "rad", false);
-  record("tilt_setpoint", "speed_loop", "rad", sp, ErrorKind::one_step, true).is_output = true;
+  record("speed_integral", "speed_loop", "rad", integ_new, ErrorKind::one_step, Saturation::at_a_site).is_state = true;
+  const BoundedValue sp_sum =
+      sum("tilt_setpoint_sum", product("SpeedKp", ProductWidth::hi32, speed_error, g.speed_kp * r, setpoint_, "rad per wheel rad/s (kp r)", "speed_kp", Form::chosen), integ_new, +1);
+  const BoundedValue sp = clamp("TiltSetpoint", sp_sum, sp_limit, "rad", LimitConstant::declared_elsewhere);
+  record("tilt_setpoint", "speed_loop", "rad", sp, ErrorKind::one_step, Saturation::at_a_site).is_output = true;
 
   // Angle PID in the wheel format; it runs only while armed, |tilt| <= cut-off.
   const int sp_shift = setpoint_.frac - angle_.frac;
   add_constant("kSetpointToTiltShift", "int8_t", sp_shift, "tilt set-point -> tilt format");
-  Val sp_t = sp;
+  BoundedValue sp_t = sp;
   sp_t.f = angle_;
   sp_t.err = sp.err + (sp_shift > 0 ? angle_.lsb() : 0.0);
   sp_t.lo -= angle_.lsb();
   sp_t.hi += angle_.lsb();
-  Val armed_tilt = tilt_;
+  BoundedValue armed_tilt = tilt_;
   armed_tilt.lo = -(std::llround(d_.fall_cutoff_rad / angle_.lsb()) * angle_.lsb());
   armed_tilt.hi = -armed_tilt.lo;
-  const Val tilt_error = add(armed_tilt, sp_t, -1);
+  const BoundedValue tilt_error = add(armed_tilt, sp_t, -1);
   record("tilt_error", "angle_loop", "rad", tilt_error, ErrorKind::one_step);
-  const Val aint = symmetric(wheel_, w_max);
-  const Val aint_new =
+  const BoundedValue angle_integral = symmetric(wheel_, w_max);
+  const BoundedValue angle_integral_next =
       clamp("MaxWheelSpeed",
-            sum("angle_integral_sum", aint,
-                product("AngleKi", Mul::hi32, tilt_error, g.angle_ki * dt, wheel_, "rad/s per rad (ki dt)", "angle_ki", Form::wide_integrated), +1),
+            sum("angle_integral_sum", angle_integral,
+                product("AngleKi", ProductWidth::hi32, tilt_error, g.angle_ki * dt, wheel_, "rad/s per rad (ki dt)", "angle_ki", Form::wide_integrated), +1),
             w_max, "rad/s");
-  record("angle_integral", "angle_loop", "rad/s", aint_new, ErrorKind::one_step, true).is_state = true;
-  const Val target_sum = sum(
+  record("angle_integral", "angle_loop", "rad/s", angle_integral_next, ErrorKind::one_step, Saturation::at_a_site).is_state = true;
+  const BoundedValue target_sum = sum(
       "wheel_target_sum",
-      sum("wheel_target_pi_sum", product("AngleKp", Mul::hi32, tilt_error, g.angle_kp, wheel_, "rad/s per rad", "angle_kp", Form::chosen),
-          aint_new, +1),
-      product("AngleKd", Mul::hi32, tilt_rate_, g.angle_kd, wheel_, "rad/s per rad/s", "angle_kd", Form::chosen), +1);
-  const Val target = clamp("WheelTarget", target_sum, w_max, "rad/s", false);
-  record("wheel_target", "angle_loop", "rad/s", target, ErrorKind::one_step, true);
+      sum("wheel_target_pi_sum", product("AngleKp", ProductWidth::hi32, tilt_error, g.angle_kp, wheel_, "rad/s per rad", "angle_kp", Form::chosen),
+          angle_integral_next, +1),
+      product("AngleKd", ProductWidth::hi32, tilt_rate_, g.angle_kd, wheel_, "rad/s per rad/s", "angle_kd", Form::chosen), +1);
+  const BoundedValue target = clamp("WheelTarget", target_sum, w_max, "rad/s", LimitConstant::declared_elsewhere);
+  record("wheel_target", "angle_loop", "rad/s", target, ErrorKind::one_step, Saturation::at_a_site);
   // Slew: median(prev - m, target, prev + m), 1-Lipschitz in each argument
   // (max norm); the previous set-point is a common state.
   const double step_max = d_.max_wheel_accel_rad_s2 * dt;
   const double step_q = limit_constant("MaxWheelStep", step_max, wheel_, "rad/s per step (max wheel acceleration x dt)");
   declare_site("WheelSlew");
-  Val wheel_speed = target;
+  BoundedValue wheel_speed = target;
   wheel_speed.err = std::max(target.err, std::fabs(step_q - step_max));
-  record("wheel_speed", "angle_loop", "rad/s", wheel_speed, ErrorKind::one_step, true).is_state = true;
+  record("wheel_speed", "angle_loop", "rad/s", wheel_speed, ErrorKind::one_step, Saturation::at_a_site).is_state = true;
 
   // Steering: the turn is held as the wheel-rate difference.
-  Val turn = turn_command_;
+  BoundedValue turn = turn_command_;
   turn.f = wheel_;
   const double turn_gain = d_.half_track_m / r;
   turn.lo *= turn_gain;
   turn.hi *= turn_gain;
   turn.err *= turn_gain;
-  const Val left = add(wheel_speed, turn, -1);
-  const Val right = add(wheel_speed, turn, +1);
+  const BoundedValue left = add(wheel_speed, turn, -1);
+  const BoundedValue right = add(wheel_speed, turn, +1);
   record("wheel_setpoint_left", "steering", "rad/s", left, ErrorKind::one_step);
   record("wheel_setpoint_right", "steering", "rad/s", right, ErrorKind::one_step);
 
@@ -578,10 +587,10 @@ void Analyser::control_blocks() {
       throw FixedPointError("step_rate: the control rate must be a whole number of Hz");
     add_constant("kWheelToStepRate", "int16_t", std::lround(rate_hz), "Hz per count/step: the control rate");
     add_constant("kWheelToStepRateShift", "int8_t", wheel_.frac - step_rate_.frac, "wheel format -> 2^-16 count/step");
-    Val rate_l = left;
+    BoundedValue rate_l = left;
     rate_l.f = step_rate_;
     for (double* v : {&rate_l.lo, &rate_l.hi, &rate_l.err}) *v *= d_.counts_per_rad;
-    Val rate_r = rate_l;
+    BoundedValue rate_r = rate_l;
     if (wheel_.frac > step_rate_.frac) {
       // forward and turn are shifted apart, each floor lowering its term by
       // less than floor_hz: their difference moves either way by less than
@@ -600,24 +609,24 @@ void Analyser::control_blocks() {
     return;
   }
   // Motor-speed PID per wheel; the error and last error in the wheel format.
-  const Val merr = add(left, wheel_left_, -1);
-  record("motor_error_left", "motor_pid", "rad/s", merr, ErrorKind::one_step).is_state = true;
-  record("motor_error_right", "motor_pid", "rad/s", merr, ErrorKind::one_step).is_state = true;
-  const Val mint = symmetric(duty_, 1.0);
-  const Val mint_new = clamp(
-      "FullDuty", sum("motor_integral_sum", mint, product("MotorKi", Mul::hi32, merr, g.motor_ki * dt, duty_, "duty per rad/s (ki dt)", "", Form::wide_integrated), +1), 1.0,
+  const BoundedValue motor_error = add(left, wheel_left_, -1);
+  record("motor_error_left", "motor_pid", "rad/s", motor_error, ErrorKind::one_step).is_state = true;
+  record("motor_error_right", "motor_pid", "rad/s", motor_error, ErrorKind::one_step).is_state = true;
+  const BoundedValue motor_integral = symmetric(duty_, 1.0);
+  const BoundedValue motor_integral_next = clamp(
+      "FullDuty", sum("motor_integral_sum", motor_integral, product("MotorKi", ProductWidth::hi32, motor_error, g.motor_ki * dt, duty_, "duty per rad/s (ki dt)", "", Form::wide_integrated), +1), 1.0,
       "duty");
-  record("motor_integral_left", "motor_pid", "1", mint_new, ErrorKind::one_step, true).is_state = true;
-  record("motor_integral_right", "motor_pid", "1", mint_new, ErrorKind::one_step, true).is_state = true;
-  Val last = symmetric(wheel_, merr.mag());
-  const Val deriv = add(merr, last, -1);
+  record("motor_integral_left", "motor_pid", "1", motor_integral_next, ErrorKind::one_step, Saturation::at_a_site).is_state = true;
+  record("motor_integral_right", "motor_pid", "1", motor_integral_next, ErrorKind::one_step, Saturation::at_a_site).is_state = true;
+  BoundedValue last = symmetric(wheel_, motor_error.mag());
+  const BoundedValue deriv = add(motor_error, last, -1);
   check_fits("motor_error_change", deriv);
-  const Val duty_sum =
-      sum("duty_sum", sum("duty_pi_sum", product("MotorKp", Mul::hi32, merr, g.motor_kp, duty_, "duty per rad/s", "", Form::chosen), mint_new, +1),
-          product("MotorKd", Mul::hi32, deriv, g.motor_kd / dt, duty_, "duty per rad/s change per step (kd / dt)", "", Form::chosen), +1);
-  const Val duty = clamp("Duty", duty_sum, 1.0, "duty", false);
-  record("duty_left", "motor_pid", "1", duty, ErrorKind::one_step, true).is_output = true;
-  record("duty_right", "motor_pid", "1", duty, ErrorKind::one_step, true).is_output = true;
+  const BoundedValue duty_sum =
+      sum("duty_sum", sum("duty_pi_sum", product("MotorKp", ProductWidth::hi32, motor_error, g.motor_kp, duty_, "duty per rad/s", "", Form::chosen), motor_integral_next, +1),
+          product("MotorKd", ProductWidth::hi32, deriv, g.motor_kd / dt, duty_, "duty per rad/s change per step (kd / dt)", "", Form::chosen), +1);
+  const BoundedValue duty = clamp("Duty", duty_sum, 1.0, "duty", LimitConstant::declared_elsewhere);
+  record("duty_left", "motor_pid", "1", duty, ErrorKind::one_step, Saturation::at_a_site).is_output = true;
+  record("duty_right", "motor_pid", "1", duty, ErrorKind::one_step, Saturation::at_a_site).is_output = true;
   plan_.budgets.push_back({"duty_left", duty.err, spec_.fixed_point.duty_error_budget_fraction, "1"});
   plan_.budgets.push_back({"duty_right", duty.err, spec_.fixed_point.duty_error_budget_fraction, "1"});
 }
