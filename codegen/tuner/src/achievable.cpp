@@ -125,6 +125,17 @@ double round_looser(double x, bool larger_is_looser) {
 
 std::string number_text(double x) { return fmt::format("{:.6g}", x); }
 
+// The largest fraction of a scenario's size, bisected to 1/8, at which
+// `feasible` holds (0: not even at 1/8).
+double largest_feasible_fraction(const std::function<bool(double)>& feasible) {
+  double yes = 0, no = 1;
+  for (int i = 0; i < kScaleBisections; ++i) {
+    const double f = 0.5 * (yes + no);
+    (feasible(f) ? yes : no) = f;
+  }
+  return yes;
+}
+
 // A scenario's size: its initial tilt, push or speed step, and how to scale it.
 struct ScenarioSize {
   std::string key_path;  // e.g. "requirements.scenarios[0].initial_tilt_deg"
@@ -257,13 +268,14 @@ RequirementReach Analysis::reach_scale(const ScenarioSize& size) {
   out.key_path = size.key_path;
   out.spec_value = size.spec_value;
   out.violated = true;
-  double feasible = 0, infeasible = 1;
-  for (int i = 0; i < kScaleBisections; ++i) {
-    const double f = 0.5 * (feasible + infeasible);
+  bool first = true;
+  const double feasible = largest_feasible_fraction([&](double f) {
     RobotSpec s = spec_;
     size.scale(s, f);
-    (feasible_at(s, i == 0 ? &out.detail : nullptr) ? feasible : infeasible) = f;
-  }
+    const bool met = feasible_at(s, first ? &out.detail : nullptr);
+    first = false;
+    return met;
+  });
   if (feasible > 0) {
     out.is_reachable = true;
     out.reachable = feasible * size.spec_value;
@@ -394,14 +406,17 @@ std::vector<SpecValueEdit> Analysis::joint_relaxation(const Achievable& a) {
     found = tightest(spec_, every, &binding).has_value();
   }
   if (!found && !sizes.empty()) {
-    double infeasible = 1;
-    scale = 0;
-    for (int i = 0; i < kScaleBisections; ++i) {
-      const double f = 0.5 * (scale + infeasible);
+    // The evaluation at the largest feasible scale, kept: later, smaller
+    // failures overwrite last_evaluation_.
+    DesignEvaluation at_scale;
+    scale = largest_feasible_fraction([&](double f) {
       progress(fmt::format("every requirement loosened and the scenarios scaled by {:g}", f));
-      (tightest(scaled(f), every, &binding).has_value() ? scale : infeasible) = f;
-    }
-    found = scale > 0 && tightest(scaled(scale), every, &binding).has_value();
+      const bool met = tightest(scaled(f), every, &binding).has_value();
+      if (met) at_scale = last_evaluation_;
+      return met;
+    });
+    found = scale > 0;
+    if (found) last_evaluation_ = at_scale;
   }
   if (!found) return {};
   std::vector<SpecValueEdit> edits;
