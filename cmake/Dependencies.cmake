@@ -46,7 +46,8 @@ if(NOT GTest_FOUND)
   upright_missing("GoogleTest" libgtest-dev)
 endif()
 
-# The tuner evaluates its robustness corners and random starts on every core
+# The tuner evaluates its robustness corners and random starts, and verify its
+# runs, on every core
 # (OpenMP: GCC's own, libgomp, comes with g++).
 find_package(OpenMP QUIET COMPONENTS CXX)
 if(NOT OpenMP_CXX_FOUND)

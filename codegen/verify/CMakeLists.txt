@@ -9,4 +9,4 @@ add_library(upright_verify
   src/pil_vectors.cpp)
 target_include_directories(upright_verify PUBLIC include)
 target_link_libraries(upright_verify PUBLIC upright_plant upright_sensors upright_controller upright_tuner
-  upright_fixedpoint upright_board PRIVATE fmt::fmt)
+  upright_fixedpoint upright_board PRIVATE fmt::fmt OpenMP::OpenMP_CXX)

@@ -14,7 +14,7 @@
 #include <ostream>
 #include <random>
 
-#include "parallel_for.hpp"
+#include "upright/parallel_for.hpp"
 
 namespace upright {
 

@@ -9,7 +9,7 @@
 #include "upright/fixed_point_plan.hpp"
 #include "upright/tuner.hpp"
 
-#include "parallel_for.hpp"
+#include "upright/parallel_for.hpp"
 
 namespace upright {
 

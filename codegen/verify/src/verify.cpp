@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <mutex>
 
 #include "upright/loop_model.hpp"
+#include "upright/parallel_for.hpp"
 
 namespace upright::verify {
 
@@ -63,17 +65,24 @@ std::vector<VerifiedRun> run_scenarios(const RobotSpec& spec, const ControllerFa
                                        const MilOptions& options, const Progress& progress) {
   const std::vector<Corner> corners = robustness_corners(spec);
   const auto& scenarios = spec.requirements.scenarios;
-  std::vector<VerifiedRun> out;
   const size_t total = corners.size() * scenarios.size();
-  for (const Corner& corner : corners)
-    for (const Scenario& sc : scenarios) {
-      if (progress) progress(fmt::format("[{}/{}] {} @ {}", out.size() + 1, total, sc.name, corner.name));
-      const std::unique_ptr<LoopController> controller = factory();
-      VerifiedRun v;
-      v.run = run_mil(corner.spec, sc, *controller, options, corner.name);
-      v.checks = check_requirements(v.run.metrics, spec);
-      out.push_back(std::move(v));
+  std::vector<VerifiedRun> out(total);
+  std::mutex progress_mutex;
+  size_t started = 0;
+  // Each run has its own plant, sensor and controller, and writes only its own
+  // slot: the results are those of one run after the other.
+  parallel_for(total, 1, [&](size_t i) {
+    const Corner& corner = corners[i / scenarios.size()];
+    const Scenario& sc = scenarios[i % scenarios.size()];
+    if (progress) {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(fmt::format("[{}/{}] {} @ {}", ++started, total, sc.name, corner.name));
     }
+    const std::unique_ptr<LoopController> controller = factory();
+    VerifiedRun& v = out[i];
+    v.run = run_mil(corner.spec, sc, *controller, options, corner.name);
+    v.checks = check_requirements(v.run.metrics, spec);
+  });
   return out;
 }
 

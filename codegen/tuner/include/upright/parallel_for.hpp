@@ -1,6 +1,6 @@
 // One loop over independent items on every core (OpenMP), for the tuner's
-// evaluations. Each item writes only its own result, so the outcome is the
-// same whatever the cores and the schedule.
+// evaluations and the verification runs. Each item writes only its own
+// result, so the outcome is the same whatever the cores and the schedule.
 #pragma once
 
 #include <cstddef>
