@@ -126,12 +126,17 @@ double round_looser(double x, bool larger_is_looser) {
 std::string number_text(double x) { return fmt::format("{:.6g}", x); }
 
 // The largest fraction of a scenario's size, bisected to 1/8, at which
-// `feasible` holds (0: not even at 1/8).
+// `feasible` holds (0: not even at 1/8). The smallest fraction is tried
+// first: where even it fails, the scale is no lever, and one tune says so
+// instead of the bisection's three; where it holds, the bisection does not
+// tune it again.
 double largest_feasible_fraction(const std::function<bool(double)>& feasible) {
+  const double smallest = std::ldexp(1.0, -kScaleBisections);
+  if (!feasible(smallest)) return 0;
   double yes = 0, no = 1;
   for (int i = 0; i < kScaleBisections; ++i) {
     const double f = 0.5 * (yes + no);
-    (feasible(f) ? yes : no) = f;
+    (f == smallest || feasible(f) ? yes : no) = f;
   }
   return yes;
 }
