@@ -31,8 +31,9 @@ add_custom_command(OUTPUT ${_fixed_elf}
   COMMENT "avr-g++: fixed-point controller bench" VERBATIM)
 add_custom_command(OUTPUT ${_float_elf}
   COMMAND ${UPRIGHT_avr_g___PROGRAM} ${_avr_flags} ${_float_defs} -o ${_float_elf}
-          ${CMAKE_CURRENT_SOURCE_DIR}/float_controller.cpp -lm
-  DEPENDS float_controller.cpp bench_inputs.hpp ${_generated}/design.yaml
+          -I${PROJECT_SOURCE_DIR}/codegen/controller/include ${CMAKE_CURRENT_SOURCE_DIR}/float_controller.cpp -lm
+  DEPENDS float_controller.cpp bench_inputs.hpp ${PROJECT_SOURCE_DIR}/codegen/controller/include/upright/cascade.hpp
+          ${_generated}/design.yaml
   COMMENT "avr-g++: float controller bench" VERBATIM)
 add_custom_target(bench_pil_avr DEPENDS ${_fixed_elf} ${_float_elf})
 

@@ -1,7 +1,6 @@
-// AVR bench program: the reference controller's stepper cascade
-// (codegen/controller/src/reference_controller.cpp) in float with atan2f,
-// the way a hand-written float firmware would run it, fed the same inputs
-// as the fixed-point program. The design numbers come from the robot's
+// AVR bench program: the reference controller's stepper cascade in float
+// with atan2f, its blocks those of upright/cascade.hpp (the description every
+// floating-point form steps), fed the same inputs as the fixed-point program. The design numbers come from the robot's
 // design.yaml (UPRIGHT_FLOAT_* definitions); the cycle count hardly depends
 // on their values.
 #include <avr/interrupt.h>
@@ -9,6 +8,7 @@
 #include <math.h>
 
 #include "bench_inputs.hpp"
+#include "upright/cascade.hpp"
 
 namespace {
 
@@ -24,14 +24,17 @@ float lowpass_beta(float corner_hz) {
   return kPeriod_s / (tau + kPeriod_s);
 }
 
+using Limits = upright::cascade::Limits;
+
 struct Design {
-  float alpha, rate_beta, speed_kp, speed_ki, angle_kp, angle_ki, angle_kd;
-  float tilt_setpoint_limit, max_wheel_speed, max_wheel_step, fall_cutoff, rearm_tilt, max_speed, max_turn;
+  upright::cascade::Coefficients<float> k;
+  float fall_cutoff, rearm_tilt, max_speed, max_turn;
   uint16_t link_timeout_steps;
 };
 
 struct State {
-  float gyro_bias_lsb, tilt, tilt_rate, speed_integral, angle_integral, wheel_speed, speed_command, turn_command;
+  upright::cascade::State<float> cascade;
+  float gyro_bias_lsb, speed_command, turn_command;
   uint16_t command_age;
   bool armed, started;
 };
@@ -41,7 +44,7 @@ struct Outputs {
   bool enabled;
 };
 
-float clampf(float x, float limit) { return x > limit ? limit : x < -limit ? -limit : x; }
+float clampf(float x, float limit) { return upright::cascade::clamp<Limits::applied>(x, limit); }
 
 Design g_design;
 State g_state;
@@ -53,12 +56,12 @@ volatile float g_sink;
 __attribute__((noinline)) Outputs float_step(const Design& d, State& s, const upright_bench::RawInputs& in) {
   const float rate = (in.gyro_y - s.gyro_bias_lsb) * kGyroRadPerLsb;
   const float measured = atan2f(-static_cast<float>(in.accel_x), static_cast<float>(in.accel_z));
+  upright::cascade::State<float>& c = s.cascade;
   if (!s.started) {
-    s.tilt = measured;
-    s.tilt_rate = rate;
+    c.tilt_rad = measured;
+    c.tilt_rate_rad_s = rate;
   } else {
-    s.tilt = d.alpha * (s.tilt + rate * kPeriod_s) + (1 - d.alpha) * measured;
-    s.tilt_rate += d.rate_beta * (rate - s.tilt_rate);
+    upright::cascade::estimate(d.k, c, rate, measured);
   }
   if (in.command_received) {
     s.command_age = 0;
@@ -68,28 +71,21 @@ __attribute__((noinline)) Outputs float_step(const Design& d, State& s, const up
     ++s.command_age;
   }
   if (s.command_age >= d.link_timeout_steps) s.speed_command = s.turn_command = 0;
-  const float tilt_abs = fabsf(s.tilt);
+  const float tilt_abs = fabsf(c.tilt_rad);
   if (!s.started) s.armed = tilt_abs < d.fall_cutoff;
   s.started = true;
   if (s.armed && tilt_abs > d.fall_cutoff) {
     s.armed = false;
-    s.speed_integral = s.angle_integral = s.wheel_speed = 0;
+    c.speed_integral_rad = c.angle_integral_rad_s = c.wheel_speed_rad_s = 0;
   }
   if (!s.armed && tilt_abs < d.rearm_tilt) s.armed = true;
   Outputs out = Outputs();
-  out.tilt = s.tilt;
+  out.tilt = c.tilt_rad;
   if (!s.armed) return out;
-  // Speed loop on ground speed, then the angle loop with a slew-limited wheel speed.
-  const float error_speed = s.speed_command - (s.wheel_speed + s.tilt_rate) * kWheelRadius_m;
-  s.speed_integral = clampf(s.speed_integral + d.speed_ki * error_speed * kPeriod_s, d.tilt_setpoint_limit);
-  const float setpoint = clampf(d.speed_kp * error_speed + s.speed_integral, d.tilt_setpoint_limit);
-  const float error = s.tilt - setpoint;
-  s.angle_integral = clampf(s.angle_integral + d.angle_ki * error * kPeriod_s, d.max_wheel_speed);
-  const float target = clampf(d.angle_kp * error + s.angle_integral + d.angle_kd * s.tilt_rate, d.max_wheel_speed);
-  s.wheel_speed += clampf(target - s.wheel_speed, d.max_wheel_step);
+  const float setpoint = upright::cascade::balance<Limits::applied>(d.k, c, s.speed_command, c.wheel_speed_rad_s);
   const float turn = s.turn_command * kHalfTrack_m / kWheelRadius_m;
-  out.step_rate_left_hz = (s.wheel_speed - turn) * kCountsPerRad;
-  out.step_rate_right_hz = (s.wheel_speed + turn) * kCountsPerRad;
+  out.step_rate_left_hz = (c.wheel_speed_rad_s - turn) * kCountsPerRad;
+  out.step_rate_right_hz = (c.wheel_speed_rad_s + turn) * kCountsPerRad;
   out.tilt_setpoint = setpoint;
   out.enabled = true;
   return out;
@@ -97,17 +93,22 @@ __attribute__((noinline)) Outputs float_step(const Design& d, State& s, const up
 
 int main() {
   Design& d = g_design;
+  upright::cascade::Coefficients<float>& k = d.k;
   const float tau = UPRIGHT_FLOAT_FILTER_TAU_S;
-  d.alpha = tau / (tau + kPeriod_s);
-  d.rate_beta = lowpass_beta(UPRIGHT_FLOAT_RATE_LOWPASS_HZ);
-  d.speed_kp = UPRIGHT_FLOAT_SPEED_KP;
-  d.speed_ki = UPRIGHT_FLOAT_SPEED_KI;
-  d.angle_kp = UPRIGHT_FLOAT_ANGLE_KP;
-  d.angle_ki = UPRIGHT_FLOAT_ANGLE_KI;
-  d.angle_kd = UPRIGHT_FLOAT_ANGLE_KD;
-  d.tilt_setpoint_limit = 13 * kPi / 180;
-  d.max_wheel_speed = 20000 / kCountsPerRad;
-  d.max_wheel_step = 300 * kPeriod_s;
+  k.period_s = kPeriod_s;
+  k.rate_hz = UPRIGHT_FLOAT_RATE_HZ;
+  k.filter_alpha = tau / (tau + kPeriod_s);
+  k.filter_one_minus_alpha = 1 - k.filter_alpha;
+  k.rate_beta = lowpass_beta(UPRIGHT_FLOAT_RATE_LOWPASS_HZ);
+  k.wheel_radius_m = kWheelRadius_m;
+  k.speed_kp = UPRIGHT_FLOAT_SPEED_KP;
+  k.speed_ki_T = UPRIGHT_FLOAT_SPEED_KI * kPeriod_s;
+  k.angle_kp = UPRIGHT_FLOAT_ANGLE_KP;
+  k.angle_ki_T = UPRIGHT_FLOAT_ANGLE_KI * kPeriod_s;
+  k.angle_kd = UPRIGHT_FLOAT_ANGLE_KD;
+  k.tilt_setpoint_limit_rad = 13 * kPi / 180;
+  k.max_wheel_speed_rad_s = 20000 / kCountsPerRad;
+  k.max_wheel_step_rad_s = 300 * kPeriod_s;
   d.fall_cutoff = 45 * kPi / 180;
   d.rearm_tilt = 5 * kPi / 180;
   d.max_speed = 0.5f;

@@ -36,19 +36,28 @@ ControllerInputs at_rest(double tilt_rad) {
 }
 
 TEST(Blocks, AccelTiltIsAtan2OfTheGravityComponents) {
-  EXPECT_NEAR(blocks::accel_tilt_rad(-g0 * std::sin(10 * deg), g0 * std::cos(10 * deg)), 10 * deg, 1e-12);
-  EXPECT_NEAR(blocks::accel_tilt_rad(g0 * std::sin(30 * deg), g0 * std::cos(30 * deg)), -30 * deg, 1e-12);
-  EXPECT_NEAR(blocks::accel_tilt_rad(-1, 0), 90 * deg, 1e-12);
+  EXPECT_NEAR(accel_tilt_rad(-g0 * std::sin(10 * deg), g0 * std::cos(10 * deg)), 10 * deg, 1e-12);
+  EXPECT_NEAR(accel_tilt_rad(g0 * std::sin(30 * deg), g0 * std::cos(30 * deg)), -30 * deg, 1e-12);
+  EXPECT_NEAR(accel_tilt_rad(-1, 0), 90 * deg, 1e-12);
 }
 
 TEST(Blocks, ComplementaryLowpassSlewClamp) {
+  using cascade::Limits;
+  cascade::Coefficients<double> k;
+  k.period_s = 0.002;
+  k.filter_alpha = 0.99;
+  k.filter_one_minus_alpha = 0.01;
+  k.max_wheel_step_rad_s = 0.6;
   // 0.99 (0.1 + 0.5 x 0.002) + 0.01 x 0.2
-  EXPECT_NEAR(blocks::complementary(0.1, 0.5, 0.2, 0.99, 0.002), 0.10199, 1e-15);
-  EXPECT_DOUBLE_EQ(blocks::lowpass(1.0, 3.0, 0.25), 1.5);
-  EXPECT_DOUBLE_EQ(blocks::slew(1.0, 5.0, 0.6), 1.6);
-  EXPECT_DOUBLE_EQ(blocks::slew(1.0, -5.0, 0.6), 0.4);
-  EXPECT_DOUBLE_EQ(blocks::slew(1.0, 1.2, 0.6), 1.2);
-  EXPECT_DOUBLE_EQ(blocks::clamp(-7.0, 2.0), -2.0);
+  EXPECT_NEAR(cascade::complementary(k, 0.1, 0.5, 0.2), 0.10199, 1e-15);
+  EXPECT_DOUBLE_EQ(cascade::lowpass(1.0, 3.0, 0.25), 1.5);
+  EXPECT_DOUBLE_EQ(cascade::slew<Limits::applied>(k, 1.0, 5.0), 1.6);
+  EXPECT_DOUBLE_EQ(cascade::slew<Limits::applied>(k, 1.0, -5.0), 0.4);
+  EXPECT_DOUBLE_EQ(cascade::slew<Limits::applied>(k, 1.0, 1.2), 1.2);
+  EXPECT_DOUBLE_EQ(cascade::clamp<Limits::applied>(-7.0, 2.0), -2.0);
+  // The linear model's view: no limits.
+  EXPECT_DOUBLE_EQ(cascade::slew<Limits::ignored>(k, 1.0, 5.0), 5.0);
+  EXPECT_DOUBLE_EQ(cascade::clamp<Limits::ignored>(-7.0, 2.0), -7.0);
 }
 
 TEST(Design, ConstantsFromTheSeedSpec) {
@@ -193,7 +202,7 @@ TEST(Step, DcMotorSpeedPidMatchesHandCalculation) {
   const ControllerOutputs out = c.step(in);
   const double beta = d.wheel_speed_lowpass_beta();
   const double left_speed = beta * 21 / (d.counts_per_rad * 0.002);
-  EXPECT_NEAR(c.state().wheel_speed_left_rad_s, left_speed, 1e-12);
+  EXPECT_NEAR(c.state().left.wheel_speed_rad_s, left_speed, 1e-12);
   // The angle loop's set-point (tilt 0; the speed loop sees the measured speed).
   const double speed_error = 0 - 0.5 * left_speed * 0.030;
   const double setpoint = 0.1 * speed_error + 0.05 * speed_error * 0.002;

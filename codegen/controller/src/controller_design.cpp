@@ -33,4 +33,30 @@ ControllerDesign make_controller_design(const RobotSpec& spec, const CascadeGain
   return d;
 }
 
+cascade::Coefficients<double> cascade_coefficients(const ControllerDesign& d) {
+  const CascadeGains& g = d.gains;
+  const double T = d.period_s;
+  cascade::Coefficients<double> k;
+  k.period_s = T;
+  k.rate_hz = 1 / T;
+  k.filter_alpha = d.filter_alpha();
+  k.filter_one_minus_alpha = 1 - k.filter_alpha;
+  k.rate_beta = d.rate_lowpass_beta();
+  k.wheel_speed_beta =
+      d.structure == ControllerStructure::cascade_with_motor_speed_pid ? d.wheel_speed_lowpass_beta() : 0.0;
+  k.wheel_radius_m = d.wheel_radius_m;
+  k.speed_kp = g.speed_kp;
+  k.speed_ki_T = g.speed_ki * T;
+  k.angle_kp = g.angle_kp;
+  k.angle_ki_T = g.angle_ki * T;
+  k.angle_kd = g.angle_kd;
+  k.motor_kp = g.motor_kp;
+  k.motor_ki_T = g.motor_ki * T;
+  k.motor_kd_per_T = g.motor_kd / T;
+  k.tilt_setpoint_limit_rad = d.tilt_setpoint_limit_rad;
+  k.max_wheel_speed_rad_s = d.max_wheel_speed_rad_s;
+  k.max_wheel_step_rad_s = d.max_wheel_accel_rad_s2 * T;
+  return k;
+}
+
 }  // namespace upright

@@ -42,14 +42,14 @@ ControllerState to_si(const FixedPointPlan& plan, const RawState& raw) {
   s.angle_integral_rad_s = si(plan, "angle_integral", raw.angle_integral);
   s.wheel_speed_rad_s = si(plan, "wheel_speed", raw.wheel_speed);
   if (plan.dc_motor) {
-    s.wheel_speed_left_rad_s = si(plan, "wheel_speed_left", raw.wheel_speed_left);
-    s.wheel_speed_right_rad_s = si(plan, "wheel_speed_right", raw.wheel_speed_right);
+    s.left.wheel_speed_rad_s = si(plan, "wheel_speed_left", raw.wheel_speed_left);
+    s.right.wheel_speed_rad_s = si(plan, "wheel_speed_right", raw.wheel_speed_right);
     s.last_counts_left = raw.last_counts_left;
     s.last_counts_right = raw.last_counts_right;
-    s.motor_integral_left = si(plan, "motor_integral_left", raw.motor_integral_left);
-    s.motor_integral_right = si(plan, "motor_integral_right", raw.motor_integral_right);
-    s.motor_error_left = si(plan, "motor_error_left", raw.motor_error_left);
-    s.motor_error_right = si(plan, "motor_error_right", raw.motor_error_right);
+    s.left.integral = si(plan, "motor_integral_left", raw.motor_integral_left);
+    s.right.integral = si(plan, "motor_integral_right", raw.motor_integral_right);
+    s.left.error_rad_s = si(plan, "motor_error_left", raw.motor_error_left);
+    s.right.error_rad_s = si(plan, "motor_error_right", raw.motor_error_right);
   }
   s.speed_command_m_s = si(plan, "speed_command", raw.speed_command);
   s.turn_command_rad_s = si(plan, "turn_command", raw.turn_command);
@@ -191,8 +191,8 @@ SilOpenLoopReport run_sil_open_loop(const FixedPointPlan& plan, const Controller
       const ControllerState& f = free_running.state();
       common.tilt_rad = f.tilt_rad;
       common.tilt_rate_rad_s = f.tilt_rate_rad_s;
-      common.wheel_speed_left_rad_s = f.wheel_speed_left_rad_s;
-      common.wheel_speed_right_rad_s = f.wheel_speed_right_rad_s;
+      common.left.wheel_speed_rad_s = f.left.wheel_speed_rad_s;
+      common.right.wheel_speed_rad_s = f.right.wheel_speed_rad_s;
       synced.set_state(common);
       const ControllerOutputs ref = synced.step(in);
       free_running.step(in);
@@ -202,8 +202,8 @@ SilOpenLoopReport run_sil_open_loop(const FixedPointPlan& plan, const Controller
       track("tilt", gen.tilt_rad, ref.tilt_rad);
       track("tilt_rate", gs.tilt_rate_rad_s, synced.state().tilt_rate_rad_s);
       if (plan.dc_motor) {
-        track("wheel_speed_left", gs.wheel_speed_left_rad_s, synced.state().wheel_speed_left_rad_s);
-        track("wheel_speed_right", gs.wheel_speed_right_rad_s, synced.state().wheel_speed_right_rad_s);
+        track("wheel_speed_left", gs.left.wheel_speed_rad_s, synced.state().left.wheel_speed_rad_s);
+        track("wheel_speed_right", gs.right.wheel_speed_rad_s, synced.state().right.wheel_speed_rad_s);
       }
       const double a = std::fabs(ref.tilt_rad);
       if (std::fabs(a - design.fall_cutoff_rad) <= guard || std::fabs(a - design.rearm_tilt_rad) <= guard) {
@@ -215,8 +215,8 @@ SilOpenLoopReport run_sil_open_loop(const FixedPointPlan& plan, const Controller
         // later, clear-cut disarm, and the filters would part for good.
         ControllerState f2 = free_running.state();
         f2.armed = gs.armed;
-        f2.wheel_speed_left_rad_s = gs.wheel_speed_left_rad_s;
-        f2.wheel_speed_right_rad_s = gs.wheel_speed_right_rad_s;
+        f2.left.wheel_speed_rad_s = gs.left.wheel_speed_rad_s;
+        f2.right.wheel_speed_rad_s = gs.right.wheel_speed_rad_s;
         free_running.set_state(f2);
         continue;
       }

@@ -58,13 +58,50 @@ int controller_states(ControllerStructure s) {
   return s == ControllerStructure::cascade_with_motor_speed_pid ? z_count : z_wheel_speed;
 }
 
+// One step of the cascade (upright/cascade.hpp) on the loop model's
+// controller state z: zp before the step, z after it. The measurements are
+// the accelerometer tilt, the gyro rate and the wheel travel over the last
+// period; the stepper's speed loop sees the wheel speed it commanded last.
+// Returns the tilt set-point.
+template <cascade::Limits limits>
+double cascade_step(const cascade::Coefficients<double>& k, bool dc, const double* zp, double m_tilt,
+                    double m_rate, double m_travel, double speed_command_m_s, double* z) {
+  cascade::State<double> s{zp[z_tilt], zp[z_rate], zp[z_speed_integral], zp[z_angle_integral], zp[z_wheel]};
+  cascade::estimate(k, s, m_rate, m_tilt);
+  cascade::MotorState<double> motor;
+  double wheel_rate = zp[z_wheel];
+  if (dc) {
+    motor = {zp[z_wheel_speed], zp[z_motor_integral], zp[z_motor_error]};
+    cascade::measure_wheel(k, motor, m_travel * k.rate_hz);
+    wheel_rate = motor.wheel_speed_rad_s;
+  }
+  const double setpoint = cascade::balance<limits>(k, s, speed_command_m_s, wheel_rate);
+  z[z_tilt] = s.tilt_rad;
+  z[z_rate] = s.tilt_rate_rad_s;
+  z[z_speed_integral] = s.speed_integral_rad;
+  z[z_angle_integral] = s.angle_integral_rad_s;
+  z[z_wheel] = s.wheel_speed_rad_s;
+  if (dc) {
+    z[z_duty] = cascade::motor_pid<limits>(k, motor, s.wheel_speed_rad_s);
+    z[z_wheel_speed] = motor.wheel_speed_rad_s;
+    z[z_motor_integral] = motor.integral;
+    z[z_motor_error] = motor.error_rad_s;
+  }
+  return setpoint;
+}
+
 struct StepOut {
   Eigen::VectorXd z;
   double setpoint = 0;
 };
 
-// One step of the cascade without saturations; the same order of updates as
-// ReferenceController::step.
+// One step of the cascade without its limits, from which the controller's
+// matrices are read on unit vectors: the blocks of cascade_step in their
+// order, but with the integral increments rounded as gain x error x T
+// (cascade_step: (gain T) x error). Written as cascade_step<Limits::ignored>,
+// the entries move in their last bit, and the tuned designs with them
+// (dc-encoder-robot's filter time constant 0.607 -> 0.351 s), so the two
+// stay apart until a change of the cascade re-tunes the committed designs.
 StepOut linear_step(const ControllerDesign& d, const Eigen::VectorXd& zp, double m_tilt, double m_rate,
                     double m_travel, double r) {
   const auto& g = d.gains;
@@ -287,7 +324,7 @@ ClosedLoop::ClosedLoop(const LoopPlant& plant, const ControllerDesign& design) :
   outputs_.block(4, 0, 1, nx_) = plant.torque;
   if (dc) outputs_.block(4, nx_, 1, nz_) = plant.peak_torque_N_m * applied_;
   // The scenario simulations step the plant on [x; applied output] and the
-  // controller by controller_step.
+  // controller by cascade_step.
   plant_step_.resize(nx_, nx_ + 1);
   plant_step_ << plant.Ad, plant.Bd;
   if (nx_ + 1 <= kPlantPadded) {
@@ -295,18 +332,8 @@ ClosedLoop::ClosedLoop(const LoopPlant& plant, const ControllerDesign& design) :
     padded_plant_.topLeftCorner(nx_, nx_ + 1) = plant_step_;
   }
   applied_index_ = dc ? z_duty : z_wheel;
-  const double T = design.period_s;
-  step_.dc = dc;
-  step_.alpha = design.filter_alpha();
-  step_.one_minus_alpha = 1 - step_.alpha;
-  step_.beta = design.rate_lowpass_beta();
-  step_.wheel_beta = dc ? design.wheel_speed_lowpass_beta() : 0.0;
-  step_.rate = 1 / T;
-  step_.speed_ki_T = design.gains.speed_ki * T;
-  step_.angle_ki_T = design.gains.angle_ki * T;
-  step_.motor_ki_T = design.gains.motor_ki * T;
-  step_.motor_kd_rate = design.gains.motor_kd / T;
-  step_.slew = design.max_wheel_accel_rad_s2 * T;
+  dc_ = dc;
+  coefficients_ = cascade_coefficients(design);
   output_start_.assign(1, 0);
   for (int i = 0; i < 5; ++i) {
     for (int j = 0; j < n; ++j)
@@ -388,7 +415,7 @@ std::vector<ResponseMetrics> ClosedLoop::simulate_metrics(const std::vector<Simu
 
 // The cases run side by side, one column each, step by step: the plant by
 // its own matrix on [x; applied output] (the plant's rows of A_, 7 or 8
-// columns instead of A_'s 15 or 16), the controller by controller_step (the
+// columns instead of A_'s 15 or 16), the controller by cascade_step (the
 // controller's rows of A_ with its limits; most of them were overwritten by
 // the limits anyway). sink(case, step, signals) gets the signals (tilt,
 // ground speed, wheel, tilt set-point, torque) of each step.
@@ -475,7 +502,8 @@ void ClosedLoop::run_cases(const std::vector<SimulationCase>& cases, Sink&& sink
       }
       const double accel_tilt = plant_.accel_tilt.dot(Eigen::Map<const Eigen::VectorXd>(x, nx_)) + run.bias;
       const double gyro = plant_.gyro.dot(Eigen::Map<const Eigen::VectorXd>(x, nx_));
-      controller_step(x + nx_, accel_tilt, gyro, travel, run.speed_command, x_next + nx_);
+      cascade_step<cascade::Limits::applied>(coefficients_, dc_, x + nx_, accel_tilt, gyro, travel, run.speed_command,
+                                             x_next + nx_);
     }
     X.swap(next);
   }
@@ -511,43 +539,6 @@ void ClosedLoop::signals(const double* X, double* y) const {
     for (int k = output_start_[i]; k < output_start_[i + 1]; ++k) sum += output_[k] * X[output_column_[k]];
     y[i] = sum;
   }
-}
-
-// One step of the controller as ReferenceController computes it, limits
-// and all, in its order: the filters (tilt, rate, encoder speed), which have
-// no limits; the speed integrator and the tilt set-point clamped; the angle
-// integrator and the wheel-speed target clamped; the set-point slew-limited
-// (the acceleration limit); then the dc motor-speed PID on the limited
-// set-point with its integrator and duty clamped. Without the clamps it is
-// linear_step (the closed loop's matrix); a limit reaches the loops inside it
-// (the motor PID sees the slew-limited set-point, as on the robot).
-// zp: the controller state before the step; z: after it.
-void ClosedLoop::controller_step(const double* zp, double m_tilt, double m_rate, double m_travel,
-                                 double speed_command_m_s, double* z) const {
-  const ControllerDesign& d = design_;
-  const StepConstants& k = step_;
-  auto clamp = [](double v, double limit) { return std::clamp(v, -limit, limit); };
-  z[z_tilt] = k.alpha * (zp[z_tilt] + m_rate * d.period_s) + k.one_minus_alpha * m_tilt;
-  z[z_rate] = zp[z_rate] + k.beta * (m_rate - zp[z_rate]);
-  double wheel_rate = zp[z_wheel];
-  if (k.dc) {
-    z[z_wheel_speed] = zp[z_wheel_speed] + k.wheel_beta * (m_travel * k.rate - zp[z_wheel_speed]);
-    wheel_rate = z[z_wheel_speed];
-  }
-  const double speed_error = speed_command_m_s - (wheel_rate + z[z_rate]) * d.wheel_radius_m;
-  z[z_speed_integral] = clamp(zp[z_speed_integral] + k.speed_ki_T * speed_error, d.tilt_setpoint_limit_rad);
-  const double setpoint = clamp(d.gains.speed_kp * speed_error + z[z_speed_integral], d.tilt_setpoint_limit_rad);
-  const double error = z[z_tilt] - setpoint;
-  z[z_angle_integral] = clamp(zp[z_angle_integral] + k.angle_ki_T * error, d.max_wheel_speed_rad_s);
-  const double target =
-      clamp(d.gains.angle_kp * error + z[z_angle_integral] + d.gains.angle_kd * z[z_rate], d.max_wheel_speed_rad_s);
-  z[z_wheel] = zp[z_wheel] + clamp(target - zp[z_wheel], k.slew);
-  if (!k.dc) return;
-  const double motor_error = z[z_wheel] - z[z_wheel_speed];
-  z[z_motor_integral] = clamp(zp[z_motor_integral] + k.motor_ki_T * motor_error, 1.0);
-  z[z_duty] = clamp(d.gains.motor_kp * motor_error + z[z_motor_integral] + k.motor_kd_rate * (motor_error - zp[z_motor_error]),
-                    1.0);
-  z[z_motor_error] = motor_error;
 }
 
 // Coulomb friction on the motor shaft over one period, as time-stepping

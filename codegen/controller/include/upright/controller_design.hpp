@@ -4,6 +4,7 @@
 // both built from one ControllerDesign, block for block.
 #pragma once
 
+#include "upright/cascade.hpp"
 #include "upright/spec.hpp"
 
 namespace upright {
@@ -68,5 +69,8 @@ struct ControllerDesign {
 inline constexpr double kDesignTorqueFraction = 0.9;
 
 ControllerDesign make_controller_design(const RobotSpec& spec, const CascadeGains& gains);
+
+// The cascade's coefficients per step (upright/cascade.hpp) from a design.
+cascade::Coefficients<double> cascade_coefficients(const ControllerDesign& design);
 
 }  // namespace upright

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 
+#include "upright/cascade.hpp"
 #include "upright/controller_design.hpp"
 
 namespace upright {
@@ -38,16 +39,11 @@ struct ControllerOutputs {
   double tilt_setpoint_rad = 0;
 };
 
-struct ControllerState {
-  double tilt_rad = 0;            // complementary filter output
-  double tilt_rate_rad_s = 0;     // low-passed gyro
-  double speed_integral_rad = 0;  // speed PI integrator (tilt set-point units)
-  double angle_integral_rad_s = 0;
-  double wheel_speed_rad_s = 0;   // common-mode wheel speed set-point after the acceleration limit
-  double wheel_speed_left_rad_s = 0, wheel_speed_right_rad_s = 0;  // dc: filtered encoder speeds
+// The cascade's own state (upright/cascade.hpp), and what the reference
+// controller adds: the dc wheels' motor loops, the link commands, arming.
+struct ControllerState : cascade::State<double> {
+  cascade::MotorState<double> left, right;  // dc: filtered encoder speeds, motor-speed PIDs
   int32_t last_counts_left = 0, last_counts_right = 0;
-  double motor_integral_left = 0, motor_integral_right = 0;
-  double motor_error_left = 0, motor_error_right = 0;
   int command_age_steps = 0;
   double speed_command_m_s = 0, turn_command_rad_s = 0;
   bool armed = false;
@@ -69,23 +65,16 @@ class ReferenceController {
   void update_tilt_estimate(const ControllerInputs& in);
   void update_command(const ControllerInputs& in);
   void update_wheel_speeds(const ControllerInputs& in);
-  double speed_loop();
-  double angle_loop(double tilt_setpoint_rad);
   void disarm();
   ControllerOutputs motor_outputs(double left_rad_s, double right_rad_s);
 
   ControllerDesign d_;
+  cascade::Coefficients<double> k_;
   double gyro_bias_lsb_ = 0;
   ControllerState s_;
 };
 
-// Blocks, exposed for tests; each is one step of one discrete-time element.
-namespace blocks {
+// Gravity seen by the accelerometer: the tilt from its x and z axes.
 double accel_tilt_rad(double accel_x, double accel_z);
-double complementary(double previous, double rate, double measured, double alpha, double dt);
-double lowpass(double previous, double input, double beta);
-double clamp(double x, double limit);
-double slew(double previous, double target, double max_step);
-}  // namespace blocks
 
 }  // namespace upright

@@ -176,8 +176,6 @@ class ClosedLoop {
   void signals(const double* X, double* y) const;
   Eigen::VectorXd trim_residual() const;
   void apply_friction(double* next) const;
-  void controller_step(const double* zp, double m_tilt, double m_rate, double m_travel, double speed_command_m_s,
-                       double* z) const;
 
   const LoopPlant& plant_;
   ControllerDesign design_;
@@ -197,12 +195,9 @@ class ClosedLoop {
   Eigen::MatrixXd plant_step_;
   Eigen::Matrix<double, kPlantPadded, kPlantPadded> padded_plant_;
   int applied_index_ = 0;       // the entry of applied_
-  // The controller's coefficients per step.
-  struct StepConstants {
-    bool dc = false;
-    double alpha = 0, one_minus_alpha = 0, beta = 0, wheel_beta = 0, rate = 0;
-    double speed_ki_T = 0, angle_ki_T = 0, motor_ki_T = 0, motor_kd_rate = 0, slew = 0;
-  } step_;
+  // The cascade's coefficients per step (upright/cascade.hpp).
+  cascade::Coefficients<double> coefficients_;
+  bool dc_ = false;
   std::vector<int> output_start_, output_column_;  // its nonzero entries, row by row
   std::vector<double> output_;
   Eigen::MatrixXd open_A_;      // the loop broken at the actuator input
