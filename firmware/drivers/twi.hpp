@@ -3,7 +3,7 @@
 // a bus recovery for a slave that holds SDA low.
 //
 // simavr 1.6 reports other TWSR status codes than the real chip for some
-// steps (REFERENCES.md), so the driver relies only on what both agree on:
+// steps (docs/FINDINGS.md), so the driver relies only on what both agree on:
 // TWINT ends every step, and an address or data byte that was not
 // acknowledged gives one of the NACK codes (0x20, 0x30, 0x48).
 #pragma once

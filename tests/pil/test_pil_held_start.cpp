@@ -18,9 +18,8 @@
 // The board steps the plant at each STEP rising edge with the rotor field
 // held at the count between edges (the A4988's staircase, integrated with
 // upright::pulse_driven's error control); MIL sweeps the field linearly (its
-// default). With quiet sensors PIL follows it within 0.097 deg (0.127 deg
-// against MIL's pulse-level drive, stepper_pulses), and the spec's noise
-// leaves PIL at most 0.43 deg outside the envelope of MIL's noise seeds.
+// default). Each test prints what it measured; docs/FINDINGS.md has the
+// figures.
 #include <algorithm>
 #include <cstdio>
 #include <utility>
@@ -154,11 +153,9 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
               kEnvelopeSeeds, degrees_from_radians(outside), degrees_from_radians(spec.requirements.sil_tilt_tolerance_rad),
               degrees_from_radians(pointwise), pointwise_at);
   for (const verify::MilRun& m : mil) EXPECT_FALSE(m.metrics.fell);
-  // NOT the spec's tolerance: this PIL realisation (sensor seed 1) lies 0.43
-  // deg outside the envelope (0.36 with an earlier design; 0.41 deg outside
-  // 32 seeds' envelope with another), PIL seeds
-  // 2-5 within 0.18 deg; the single-sample filter seed at arming spreads the
-  // start by about 0.13 deg RMS. The chain itself is held to the tolerance by
+  // Not the spec's tolerance: the single-sample filter seed at arming spreads
+  // the start of one realisation against another's by more than it. The
+  // chain itself is held to the tolerance by
   // FollowsMilSampleBySampleWithQuietSensors; this bound catches a regression.
   EXPECT_LE(outside, radians_from_degrees(0.6));
 }
