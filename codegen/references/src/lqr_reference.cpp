@@ -35,17 +35,6 @@ Eigen::VectorXd plant_state(const Plant& plant, const LinearModel& lm) {
   return x;
 }
 
-// The state after one control period of a push from rest, per N s: the
-// push's way into the linear model (the same force element as on the plant).
-Eigen::VectorXd measure_push_response(const RobotSpec& spec, const LinearModel& lm, double period_s) {
-  const double impulse_N_s = 1e-3;
-  Plant plant(spec);
-  plant.reset(PlantPoint{});
-  plant.push_next_interval(impulse_N_s);
-  plant.step_to(period_s, PlantInputs{});
-  return plant_state(plant, lm) / impulse_N_s;
-}
-
 // Driving straight at 1 m/s on level floor: the wheel (and rotor command)
 // angles ramp at 1/r; the tilt, the rotor's lag and the input take the
 // values that hold that speed against friction: A x + B u = drift, solved
@@ -150,7 +139,7 @@ LqrPlantModel make_lqr_plant_model(const RobotSpec& spec) {
   const DiscreteModel d = discretize_zoh(p.model.A, p.model.B, p.period_s);
   p.Ad = d.A;
   p.Bd = d.B;
-  p.push_response = measure_push_response(spec, p.model, p.period_s);
+  p.push_response = push_response(spec, p.period_s, [&p](const Plant& plant) { return plant_state(plant, p.model); });
   solve_drift(p);
   if (is_stepper(p)) {
     const auto& st = spec.actuator.stepper;

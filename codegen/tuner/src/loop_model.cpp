@@ -31,17 +31,11 @@ void discretise(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double T, Ei
   Bd = E.topRightCorner(n, m);
 }
 
-// State of the forward sub-model one period after a small push from rest,
-// from the nonlinear plant, scaled to 1 N s.
-Eigen::VectorXd push_response(const RobotSpec& spec, const LinearModel& lm, double T) {
-  const double impulse = 1e-3;
-  Plant plant(spec);
-  plant.reset(PlantPoint{});
-  plant.push_next_interval(impulse);
-  plant.step_to(T, PlantInputs{});
+// The forward sub-model's state of a plant: the wheels' mean.
+Eigen::VectorXd forward_state(const Plant& plant, const LinearModel& lm) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(lm.states.size());
   auto set = [&](const char* name, double v) {
-    if (int i = lm.state_index(name); i >= 0) x[i] = v / impulse;
+    if (int i = lm.state_index(name); i >= 0) x[i] = v;
   };
   set("tilt_rad", plant.tilt_rad());
   set("tilt_rate_rad_s", plant.tilt_rate_rad_s());
@@ -246,7 +240,8 @@ LoopPlant make_loop_plant(const RobotSpec& spec, const std::string& corner_name)
       spec.imu.accel_noise_density_m_s2_per_sqrt_hz *
       std::sqrt(mpu6050::dlpf_design(mpu6050::Sensor::accel, spec.imu.dlpf_cfg).table_bandwidth_hz) / az0;
   // A push changes only velocities over one period: map the full state to the reduced one.
-  const Eigen::VectorXd full = push_response(spec, lm, p.period_s);
+  const Eigen::VectorXd full =
+      push_response(spec, p.period_s, [&lm](const Plant& plant) { return forward_state(plant, lm); });
   p.push_response = Eigen::VectorXd::Zero(na);
   p.push_response[rm.tilt] = full[lm.state_index("tilt_rad")];
   p.push_response[rm.tilt_rate] = full[lm.state_index("tilt_rate_rad_s")];

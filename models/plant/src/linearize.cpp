@@ -216,4 +216,14 @@ LinearModel LinearModel::forward_submodel() const {
   return f;
 }
 
+Eigen::VectorXd push_response(const RobotSpec& spec, double period_s,
+                              const std::function<Eigen::VectorXd(const Plant&)>& state_of) {
+  const double impulse_N_s = 1e-3;  // small, so that the response is linear in it
+  Plant plant(spec);
+  plant.reset(PlantPoint{});
+  plant.push_next_interval(impulse_N_s);
+  plant.step_to(period_s, PlantInputs{});
+  return state_of(plant) / impulse_N_s;
+}
+
 }  // namespace upright

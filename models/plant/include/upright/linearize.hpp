@@ -38,6 +38,7 @@
 #pragma once
 
 #include <complex>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -66,5 +67,11 @@ struct LinearModel {
 // `options` picks friction and (through `input`) the drive; mount is the floor.
 LinearModel linearize(const RobotSpec& spec, LinearInput input = LinearInput::actuator,
                       PlantOptions options = {});
+
+// A linear model's state one control period after a small push from rest,
+// per N s: the push's way into the model, through the plant's own force
+// element. `state_of` reads the model's state off the plant.
+Eigen::VectorXd push_response(const RobotSpec& spec, double period_s,
+                              const std::function<Eigen::VectorXd(const Plant&)>& state_of);
 
 }  // namespace upright
