@@ -52,9 +52,16 @@ else()
 endif()
 
 # The generated controller keeps its own warning set (it is checked by the
-# generator's tests); the hand-written firmware is held to -Werror.
-add_library(upright_generated_controller STATIC ${UPRIGHT_GENERATED_DIR}/controller.cpp)
-target_include_directories(upright_generated_controller PUBLIC ${UPRIGHT_GENERATED_DIR})
+# generator's tests); the hand-written firmware is held to -Werror. It is
+# compiled with the fixed-point arithmetic every robot shares
+# (templates/static/, beside this folder unless UPRIGHT_STATIC_DIR says).
+if(NOT DEFINED UPRIGHT_STATIC_DIR)
+  set(UPRIGHT_STATIC_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../templates/static)
+endif()
+add_library(upright_generated_controller STATIC ${UPRIGHT_GENERATED_DIR}/controller.cpp
+                                                ${UPRIGHT_STATIC_DIR}/fixed_arith.cpp)
+target_include_directories(upright_generated_controller PUBLIC ${UPRIGHT_GENERATED_DIR}
+                           PRIVATE ${UPRIGHT_STATIC_DIR})
 target_compile_options(upright_generated_controller PRIVATE -fstack-usage)
 
 add_executable(upright_firmware ${app_sources} ${UPRIGHT_FIRMWARE_LOGIC_SOURCES})

@@ -4,6 +4,7 @@
 # plus the real firmware's loop and step interrupt on the PIL board.
 set(_robot seed-robot)
 set(_generated ${PROJECT_SOURCE_DIR}/generated/${_robot})
+set(_static_sources ${UPRIGHT_STATIC_DIR}/fixed_arith.hpp ${UPRIGHT_STATIC_DIR}/fixed_arith.cpp)
 set(_avr_flags -mmcu=atmega328p -DF_CPU=16000000UL -Os -std=gnu++14 -fno-exceptions -ffunction-sections
                -fdata-sections -Wl,--gc-sections -I${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -24,10 +25,11 @@ endforeach()
 set(_fixed_elf ${CMAKE_CURRENT_BINARY_DIR}/fixed_bench.elf)
 set(_float_elf ${CMAKE_CURRENT_BINARY_DIR}/float_bench.elf)
 add_custom_command(OUTPUT ${_fixed_elf}
-  COMMAND ${UPRIGHT_avr_g___PROGRAM} ${_avr_flags} -I${_generated} -DUPRIGHT_GENERATED_NAMESPACE=seed_robot
-          -o ${_fixed_elf} ${CMAKE_CURRENT_SOURCE_DIR}/fixed_bench_avr.cpp ${_generated}/controller.cpp
+  COMMAND ${UPRIGHT_avr_g___PROGRAM} ${_avr_flags} -I${_generated} -I${UPRIGHT_STATIC_DIR}
+          -DUPRIGHT_GENERATED_NAMESPACE=seed_robot -o ${_fixed_elf} ${CMAKE_CURRENT_SOURCE_DIR}/fixed_bench_avr.cpp
+          ${_generated}/controller.cpp ${UPRIGHT_STATIC_DIR}/fixed_arith.cpp
   DEPENDS fixed_bench_avr.cpp bench_inputs.hpp ${_generated}/controller.cpp ${_generated}/controller.hpp
-          ${_generated}/params.hpp
+          ${_generated}/params.hpp ${_static_sources}
   COMMENT "avr-g++: fixed-point controller bench" VERBATIM)
 add_custom_command(OUTPUT ${_float_elf}
   COMMAND ${UPRIGHT_avr_g___PROGRAM} ${_avr_flags} ${_float_defs} -o ${_float_elf}
@@ -45,10 +47,11 @@ set(_blocks_src ${CMAKE_CURRENT_BINARY_DIR}/controller_blocks.cpp)
 add_custom_command(OUTPUT ${_blocks_elf}
   COMMAND sed "s/^namespace {$/inline namespace blocks {/" ${_generated}/controller.cpp > ${_blocks_src}
   COMMAND ${UPRIGHT_avr_g___PROGRAM} ${_avr_flags} -fno-inline-functions-called-once -fno-inline-small-functions
-          -I${_generated} -DUPRIGHT_GENERATED_NAMESPACE=seed_robot
+          -I${_generated} -I${UPRIGHT_STATIC_DIR} -DUPRIGHT_GENERATED_NAMESPACE=seed_robot
           -o ${_blocks_elf} ${CMAKE_CURRENT_SOURCE_DIR}/fixed_bench_avr.cpp ${_blocks_src}
+          ${UPRIGHT_STATIC_DIR}/fixed_arith.cpp
   DEPENDS fixed_bench_avr.cpp bench_inputs.hpp ${_generated}/controller.cpp ${_generated}/controller.hpp
-          ${_generated}/params.hpp
+          ${_generated}/params.hpp ${_static_sources}
   COMMENT "avr-g++: fixed-point controller bench, blocks out of line" VERBATIM)
 add_custom_target(bench_blocks_avr DEPENDS ${_blocks_elf})
 add_executable(bench_blocks bench_blocks.cpp)

@@ -24,9 +24,10 @@ int main(int argc, char** argv) {
   if (functions.empty()) {
     const std::string ns = "seed_robot::";
     const std::string anon = ns + "blocks::";  // the anonymous namespace, named in the copy
-    functions = {ns + "step",         anon + "accel_tilt",     anon + "ratio_q31",
-                 anon + "atan_excess", anon + "update_tilt_estimate", anon + "update_command",
-                 anon + "speed_loop", anon + "angle_loop",     anon + "motor_outputs"};
+    const std::string arith = "upright::fixed::(anonymous namespace)::";  // templates/static/fixed_arith.hpp
+    functions = {ns + "step",          anon + "accel_tilt",           arith + "ratio_q31",
+                 arith + "atan_excess", anon + "update_tilt_estimate", anon + "update_command",
+                 anon + "speed_loop",  anon + "angle_loop",           anon + "motor_outputs"};
   }
   PilOptions o;
   o.seconds = 1.0;  // the program sleeps with interrupts off well before

@@ -10,6 +10,13 @@ target_include_directories(upright_fixedpoint PUBLIC include)
 target_link_libraries(upright_fixedpoint PUBLIC upright_controller upright_spec PRIVATE upright_mustache fmt::fmt ${CMAKE_DL_LIBS})
 target_compile_definitions(upright_fixedpoint PUBLIC UPRIGHT_TEMPLATES_DIR="${PROJECT_SOURCE_DIR}/templates")
 
+# The fixed-point arithmetic every generated controller shares
+# (templates/static/), built once for the host: its tests link it. SIL
+# compiles it with each robot's controller.cpp (sil_build.cpp), the firmware
+# build and bench/pil for the AVR.
+set(UPRIGHT_STATIC_DIR ${PROJECT_SOURCE_DIR}/templates/static CACHE INTERNAL "")
+add_library(upright_fixed_arith STATIC ${UPRIGHT_STATIC_DIR}/fixed_arith.cpp)
+target_include_directories(upright_fixed_arith PUBLIC ${UPRIGHT_STATIC_DIR})
 
 # SIL compiles a robot's generated code with the adapter at run time
 # (sil_build.cpp), with this build's host compiler and flags, into a cache

@@ -7,7 +7,7 @@
 // named integer. A gain k with shift s multiplies a raw value x as
 // mul_hi(x, k) / 2^s (x * k / 2^(32 + s)) or mul16_hi(x, k) / 2^s
 // (x * k / 2^(16 + s)); a negative s multiplies by 2^-s. A gain with a
-// k<Gain>Form is formed as its comment says (controller.cpp's product()):
+// k<Gain>Form is formed as its comment says (fixed_arith.hpp's product()):
 // the half form drops x's lower half (x * k / 2^(32 + s) still), the narrow
 // one also keeps k to 16 bits (x * k / 2^(16 + s)). The comment gives the
 // real value and its unit. Gains marked "default" are run-time gains.
@@ -18,8 +18,6 @@
 
 namespace seed_robot {
 
-static const uint32_t kTwoPow31 = 2147483648;  // 2^31
-static const uint32_t kQuarterPiQ32 = 3373259426;  // 0.785398163 rad, Q32
 static const uint8_t kOctantToTiltShift = 8;  // Q32 -> tilt format
 static const int32_t kHalfPi = 26353589;  // 1.57079633 rad, Q24
 static const int32_t kPi = 52707179;  // 3.14159265 rad, Q24

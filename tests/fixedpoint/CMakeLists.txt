@@ -13,11 +13,17 @@ target_link_libraries(fixedpoint_sil_tests PRIVATE upright_fixedpoint GTest::gte
 target_compile_definitions(fixedpoint_sil_tests PRIVATE ${FIXEDPOINT_TEST_DEFS})
 gtest_discover_tests(fixedpoint_sil_tests PROPERTIES LABELS sil)
 
+# The static arithmetic alone on the host, against its exact models.
+add_executable(fixedpoint_arith_tests test_fixed_arith.cpp)
+target_include_directories(fixedpoint_arith_tests PRIVATE ${PROJECT_SOURCE_DIR}/codegen/fixedpoint/src)
+target_link_libraries(fixedpoint_arith_tests PRIVATE upright_fixedpoint upright_fixed_arith GTest::gtest_main)
+gtest_discover_tests(fixedpoint_arith_tests PROPERTIES LABELS unit)
+
 # A generated controller's atan2 on the host against the proved model (the committed seed robot here).
 function(upright_atan_test target generated_dir spec design octant_shift namespace)
   add_executable(${target} test_generated_atan.cpp)
   target_include_directories(${target} PRIVATE ${generated_dir} ${PROJECT_SOURCE_DIR}/codegen/fixedpoint/src)
-  target_link_libraries(${target} PRIVATE upright_fixedpoint GTest::gtest_main)
+  target_link_libraries(${target} PRIVATE upright_fixedpoint upright_fixed_arith GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE ${FIXEDPOINT_TEST_DEFS} UPRIGHT_GENERATED_NAMESPACE=${namespace}
     UPRIGHT_ATAN_SPEC="${spec}" UPRIGHT_ATAN_DESIGN="${design}" UPRIGHT_ATAN_OCTANT_SHIFT=${octant_shift})
 endfunction()
@@ -53,7 +59,7 @@ file(CONFIGURE OUTPUT ${_fixture_spec} CONTENT "${_spec}" @ONLY)
 file(CONFIGURE OUTPUT ${_fixture_design} CONTENT "${_design}" @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/models/seed-robot.yaml
              ${PROJECT_SOURCE_DIR}/generated/seed-robot/design.yaml)
-file(GLOB _templates CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/templates/*.mustache)
+file(GLOB _templates CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/templates/*.mustache ${UPRIGHT_STATIC_DIR}/*)
 set(_fixture_generated ${_fixture_dir}/generated)
 add_custom_command(OUTPUT ${_fixture_generated}/controller.cpp ${_fixture_generated}/controller.hpp
                           ${_fixture_generated}/params.hpp
@@ -100,20 +106,19 @@ foreach(_dir IN LISTS _generated_dirs)
     COMPILE_OPTIONS "-include;${CMAKE_CURRENT_SOURCE_DIR}/overflow_hooks.hpp")
   target_compile_options(fixedpoint_overflow_${id} PRIVATE -fsanitize=undefined -fno-sanitize-recover=all -O1)
   target_link_options(fixedpoint_overflow_${id} PRIVATE -fsanitize=undefined)
-  target_link_libraries(fixedpoint_overflow_${id} PRIVATE upright_fixedpoint GTest::gtest_main)
+  target_link_libraries(fixedpoint_overflow_${id} PRIVATE upright_fixedpoint upright_fixed_arith GTest::gtest_main)
   gtest_discover_tests(fixedpoint_overflow_${id} TEST_PREFIX "${id}." PROPERTIES LABELS sil)
 endforeach()
 
-# The generated controller's inline-assembly helpers on the simulated AVR
-# against their exact C model (every input or a dense set).
-set(_arith_generated ${PROJECT_SOURCE_DIR}/generated/seed-robot)
+# The static arithmetic's inline-assembly helpers, built for the AVR and run
+# on the simulated one against their exact C model (every input or a dense set).
 set(_arith_elf ${CMAKE_CURRENT_BINARY_DIR}/avr_arithmetic.elf)
 add_custom_command(OUTPUT ${_arith_elf}
   COMMAND ${UPRIGHT_avr_g___PROGRAM} -mmcu=atmega328p -DF_CPU=16000000UL -Os -std=gnu++14 -fno-exceptions
-          -I${_arith_generated} -o ${_arith_elf} ${CMAKE_CURRENT_SOURCE_DIR}/avr_arithmetic.cpp
-  DEPENDS avr_arithmetic.cpp ${_arith_generated}/controller.cpp ${_arith_generated}/controller.hpp
-          ${_arith_generated}/params.hpp
-  COMMENT "avr-g++: the generated controller's arithmetic helpers" VERBATIM)
+          -Wall -Wextra -Werror -I${UPRIGHT_STATIC_DIR} -o ${_arith_elf} ${CMAKE_CURRENT_SOURCE_DIR}/avr_arithmetic.cpp
+          ${UPRIGHT_STATIC_DIR}/fixed_arith.cpp
+  DEPENDS avr_arithmetic.cpp ${UPRIGHT_STATIC_DIR}/fixed_arith.hpp ${UPRIGHT_STATIC_DIR}/fixed_arith.cpp
+  COMMENT "avr-g++: the static arithmetic's helpers" VERBATIM)
 add_custom_target(fixedpoint_avr_arithmetic_elf DEPENDS ${_arith_elf})
 add_executable(fixedpoint_avr_arithmetic_tests test_avr_arithmetic.cpp)
 add_dependencies(fixedpoint_avr_arithmetic_tests fixedpoint_avr_arithmetic_elf)

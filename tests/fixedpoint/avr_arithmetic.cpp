@@ -1,15 +1,16 @@
-// AVR program: the generated controller's inline-assembly helpers (and clamp's
-// fast paths) against their exact model in plain C (avr-gcc's own 32-bit
-// arithmetic), over every input or a dense set; it sends the mismatch
-// counts over the UART and sleeps with interrupts off. The controller's source is included so that
-// its internal helpers are in reach.
+// AVR program: the static arithmetic's inline-assembly helpers (and clamp's
+// fast paths) against their exact model in plain C (avr-gcc's own 32- and
+// 64-bit arithmetic), over every input or a dense set; it sends the
+// mismatch counts over the UART and sleeps with interrupts off. Built from
+// templates/static/fixed_arith.hpp and .cpp alone, as the firmware builds them.
 #include <avr/interrupt.h>
 #include <avr/io.h>
 #include <avr/sleep.h>
 
-#include "controller.cpp"
+#include "fixed_arith.hpp"
 
-namespace seed_robot {
+namespace upright {
+namespace fixed {
 
 // Every normalised divisor with the reciprocal the atan2 pairs it with, and
 // with an arbitrary second factor (every byte pattern of both operands).
@@ -39,11 +40,32 @@ uint32_t mul_u8_mismatches() {
   return bad;
 }
 
-// Every gyro reading.
+// Every gyro reading, at the seed's two halvings.
 uint32_t gyro_mismatches() {
+  const int8_t halvings = 2;
   uint32_t bad = 0;
   for (int32_t g = -32768; g <= 32767; ++g)
-    if (gyro_to_rate((int16_t)g) != g * ((int32_t)1 << (16 - kGyroToRateShift))) ++bad;
+    if (gyro_to_rate((int16_t)g, halvings) != g * ((int32_t)1 << (16 - halvings))) ++bad;
+  return bad;
+}
+
+// The two out-of-line routines at pseudo-random operands of every
+// magnitude: mul16_hi is floor(x k / 2^16) exactly, mul_hi at most 2 below
+// floor(x k / 2^32).
+uint32_t mul_hi_mismatches() {
+  uint32_t bad = 0;
+  uint32_t random = 7;
+  for (uint16_t i = 0; i < 4000; ++i) {
+    random = random * 1664525u + 1013904223u;
+    const int32_t x = (int32_t)random >> (i % 32);
+    random = random * 1664525u + 1013904223u;
+    const int32_t k = (int32_t)random >> ((i / 32) % 32);
+    const int64_t wide = ((int64_t)x * k) >> 32;
+    const int64_t below = wide - mul_hi(x, k);
+    if (below < 0 || below > 2) ++bad;
+    const int64_t half = ((int64_t)(int16_t)x * k) >> 16;
+    if (half >= INT32_MIN && half <= INT32_MAX && mul16_hi((int16_t)x, k) != half) ++bad;
+  }
   return bad;
 }
 
@@ -89,14 +111,16 @@ uint32_t clamp_mismatches_at() {
   return bad;
 }
 
-// The seed's limits (both kinds) and a few beside them.
+// The seed's limits (both kinds: kTiltSetpointLimit, kMaxWheelSpeed,
+// kMaxWheelStep, kMaxGyroBias) and a few beside them.
 uint32_t clamp_mismatches() {
-  return clamp_mismatches_at<kTiltSetpointLimit>() + clamp_mismatches_at<kMaxWheelSpeed>() +
-         clamp_mismatches_at<kMaxWheelStep>() + clamp_mismatches_at<kMaxGyroBias>() + clamp_mismatches_at<1>() +
-         clamp_mismatches_at<65535L>() + clamp_mismatches_at<65536L>() + clamp_mismatches_at<2147418111L>();
+  return clamp_mismatches_at<3806630L>() + clamp_mismatches_at<2621440L>() + clamp_mismatches_at<40053L>() +
+         clamp_mismatches_at<8388352L>() + clamp_mismatches_at<1>() + clamp_mismatches_at<65535L>() +
+         clamp_mismatches_at<65536L>() + clamp_mismatches_at<2147418111L>();
 }
 
-}  // namespace seed_robot
+}  // namespace fixed
+}  // namespace upright
 
 namespace {
 
@@ -119,11 +143,12 @@ int main() {
   UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);
   UCSR0B = _BV(TXEN0);
   send('A');
-  send32(seed_robot::residual_mismatches());
-  send32(seed_robot::mul_u8_mismatches());
-  send32(seed_robot::gyro_mismatches());
-  send32(seed_robot::clamp_mismatches());
-  send32(seed_robot::add_40_mismatches());
+  send32(upright::fixed::residual_mismatches());
+  send32(upright::fixed::mul_u8_mismatches());
+  send32(upright::fixed::gyro_mismatches());
+  send32(upright::fixed::clamp_mismatches());
+  send32(upright::fixed::add_40_mismatches());
+  send32(upright::fixed::mul_hi_mismatches());
   send('Z');
   while (!(UCSR0A & _BV(TXC0))) {
   }

@@ -1,7 +1,7 @@
-// The generated controller's inline-assembly helpers (residual_q23,
-// mul_u8_hi, gyro_to_rate, add_40) and clamp's fast paths on the simulated
-// ATmega328P against their exact C model, over every input or a dense set
-// (avr_arithmetic.cpp). The PIL equivalence runs cover them only at the
+// The static arithmetic's inline-assembly helpers (residual_q23,
+// mul_u8_hi, gyro_to_rate, add_40, mul_hi, mul16_hi) and clamp's fast paths
+// on the simulated ATmega328P against their exact C model, over every input
+// or a dense set (avr_arithmetic.cpp). The PIL equivalence runs cover them only at the
 // inputs a run happens to reach.
 #include <gtest/gtest.h>
 
@@ -22,7 +22,7 @@ TEST(AvrArithmetic, InlineAssemblyHelpersMatchTheirExactModel) {
   EXPECT_EQ(run.stop_reason.rfind("avr done", 0), 0u) << run.stop_reason;
   std::vector<uint8_t> bytes;
   for (const UartByte& b : run.uart_tx) bytes.push_back(b.value);
-  ASSERT_EQ(bytes.size(), 22u);
+  ASSERT_EQ(bytes.size(), 26u);
   EXPECT_EQ(bytes.front(), 'A');
   EXPECT_EQ(bytes.back(), 'Z');
   auto count = [&](int i) {
@@ -35,4 +35,5 @@ TEST(AvrArithmetic, InlineAssemblyHelpersMatchTheirExactModel) {
   EXPECT_EQ(count(2), 0u) << "gyro_to_rate mismatches over every int16";
   EXPECT_EQ(count(3), 0u) << "clamp fast-path mismatches at eight limits";
   EXPECT_EQ(count(4), 0u) << "add_40 mismatches over 172032 (tilt, low, step)";
+  EXPECT_EQ(count(5), 0u) << "mul_hi / mul16_hi mismatches over 4000 (x, k)";
 }

@@ -63,6 +63,23 @@ TEST(Generate, WritesKeepsOtherFilesAndReportsStaleOnes) {
   EXPECT_NE(stale[0].find("params.hpp"), std::string::npos);
 }
 
+// The static sources are not copied, but the manifest holds their sha256:
+// an edit to one makes every robot's generated folder stale.
+TEST(Generate, AChangedStaticSourceMakesTheManifestStale) {
+  const auto r = test::robot("seed-robot");
+  const Generation g = generate(r.spec, r.gains, info());
+  const fs::path out = scratch("static");
+  write_generated(out.string(), g.files);
+  const fs::path templates = scratch("static-templates");
+  fs::copy(UPRIGHT_TEMPLATES_DIR, templates, fs::copy_options::recursive);
+  std::ofstream(static_dir(templates) / static_file_names().front(), std::ios::app) << "// edited\n";
+  GenerationInfo edited = info();
+  edited.templates_dir = templates.string();
+  const auto stale = stale_files(out.string(), generate(r.spec, r.gains, edited).files);
+  ASSERT_EQ(stale.size(), 1u);
+  EXPECT_NE(stale[0].find("manifest.json"), std::string::npos);
+}
+
 TEST(Generate, FailureLeavesTheOldFiles) {
   const auto r = test::robot("seed-robot");
   const Generation g = generate(r.spec, r.gains, info());
@@ -93,24 +110,29 @@ TEST(Generate, CommittedOutputIsFresh) {
   }
 }
 
-// The contract of ARCHITECTURE.md, on the committed sources.
+// The contract of ARCHITECTURE.md, on the committed sources and the static
+// ones they are compiled with.
 TEST(Generate, SourcesUseOnlyStdintAndNoFloatingPoint) {
-  for (const char* name : {"seed-robot", "dc-encoder-robot"}) {
-    for (const char* file : {"controller.hpp", "controller.cpp", "params.hpp"}) {
-      const std::string text = read(test::repo(std::string("generated/") + name + "/" + file));
-      std::string code;  // without // comments
-      std::istringstream lines(text);
-      for (std::string line; std::getline(lines, line);) code += line.substr(0, line.find("//")) + "\n";
-      EXPECT_FALSE(std::regex_search(code, std::regex(R"(\b(float|double|long double)\b)"))) << name << "/" << file;
-      EXPECT_FALSE(std::regex_search(code, std::regex(R"(\b(new|malloc|free|delete)\b)"))) << name << "/" << file;
-      EXPECT_FALSE(std::regex_search(code, std::regex(R"(\d\.\d|\de[-+]?\d)"))) << name << "/" << file;
-      std::smatch m;
-      std::string rest = code;
-      while (std::regex_search(rest, m, std::regex(R"(#include\s*[<"]([^>"]+)[>"])"))) {
-        const std::string inc = m[1];
-        EXPECT_TRUE(inc == "stdint.h" || inc == "params.hpp" || inc == "controller.hpp") << file << ": " << inc;
-        rest = m.suffix();
-      }
+  std::vector<std::string> paths;
+  for (const char* name : {"seed-robot", "dc-encoder-robot"})
+    for (const char* file : {"controller.hpp", "controller.cpp", "params.hpp"})
+      paths.push_back(std::string("generated/") + name + "/" + file);
+  for (const std::string& file : static_file_names()) paths.push_back("templates/static/" + file);
+  for (const std::string& file : paths) {
+    const std::string text = read(test::repo(file));
+    std::string code;  // without // comments
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) code += line.substr(0, line.find("//")) + "\n";
+    EXPECT_FALSE(std::regex_search(code, std::regex(R"(\b(float|double|long double)\b)"))) << file;
+    EXPECT_FALSE(std::regex_search(code, std::regex(R"(\b(new|malloc|free|delete)\b)"))) << file;
+    EXPECT_FALSE(std::regex_search(code, std::regex(R"(\d\.\d|\de[-+]?\d)"))) << file;
+    std::smatch m;
+    std::string rest = code;
+    while (std::regex_search(rest, m, std::regex(R"(#include\s*[<"]([^>"]+)[>"])"))) {
+      const std::string inc = m[1];
+      EXPECT_TRUE(inc == "stdint.h" || inc == "params.hpp" || inc == "controller.hpp" || inc == "fixed_arith.hpp")
+          << file << ": " << inc;
+      rest = m.suffix();
     }
   }
 }
@@ -119,7 +141,8 @@ TEST(Generate, CompilesForTheAtmega328p) {
   for (const char* name : {"seed-robot", "dc-encoder-robot"}) {
     const fs::path obj = scratch(std::string(name) + ".o");
     const std::string cmd = std::string(UPRIGHT_AVR_GXX) +
-                            " -mmcu=atmega328p -std=gnu++14 -Os -Wall -Wextra -Werror -c " +
+                            " -mmcu=atmega328p -std=gnu++14 -Os -Wall -Wextra -Werror -I" +
+                            static_dir(UPRIGHT_TEMPLATES_DIR).string() + " -c " +
                             test::repo(std::string("generated/") + name + "/controller.cpp") + " -o " + obj.string();
     EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
     EXPECT_TRUE(fs::exists(obj));

@@ -1,4 +1,4 @@
-// The fixed-point atan2 of templates/controller.cpp.mustache, line for line
+// The fixed-point atan2 of templates/static/fixed_arith.hpp, line for line
 // on the host, and the proof of its error bound (fixed_atan.cpp).
 //
 // The generated atan2 reduces to one octant, reflects above 3/8 (t <= 5/11),

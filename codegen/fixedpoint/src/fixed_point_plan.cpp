@@ -346,8 +346,6 @@ void Analyser::atan_block() {
   const double recon = angle_.lsb() + std::fabs(k.half_pi * angle_.lsb() - pi / 2) + std::fabs(k.pi * angle_.lsb() - pi) +
                        std::fabs(std::ldexp(static_cast<double>(k.quarter_pi_q32), -32) - pi / 4);
   plan_.atan_error_rad = a.table_error + a.ratio_error + recon;
-  add_constant("kTwoPow31", "uint32_t", 2147483648LL, "2^31");
-  add_constant("kQuarterPiQ32", "uint32_t", k.quarter_pi_q32, "0.785398163 rad, Q32");
   add_constant("kOctantToTiltShift", "uint8_t", k.octant_shift, "Q32 -> tilt format");
   add_constant("kHalfPi", "int32_t", k.half_pi, fmt::format("1.57079633 rad, Q{}", angle_.frac));
   add_constant("kPi", "int32_t", k.pi, fmt::format("3.14159265 rad, Q{}", angle_.frac));

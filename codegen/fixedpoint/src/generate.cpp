@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <system_error>
 
+#include "upright/sha256.hpp"
+
 namespace upright::fixedpoint {
 
 namespace fs = std::filesystem;
@@ -153,6 +155,12 @@ data template_data(const RobotSpec& spec, const Generation& g, const GenerationI
   d.set("sites", list_of(plan.saturation_sites, [](const std::string& s) { return data("name", s); }));
   const std::vector<std::string> names{"controller.hpp", "controller.cpp", "params.hpp", "manifest.json"};
   d.set("files", list_of(names, [](const std::string& s) { return data("name", s); }));
+  const fs::path statics = static_dir(info.templates_dir);
+  d.set("static_files", list_of(static_file_names(), [&statics](const std::string& s) {
+          data item("name", s);
+          item.set("sha256", sha256_hex(read_text(statics / s)));
+          return item;
+        }));
   return d;
 }
 
@@ -168,6 +176,15 @@ std::string render(const fs::path& dir, const std::string& name, const data& d, 
 }
 
 }  // namespace
+
+fs::path static_dir(const fs::path& templates_dir) { return templates_dir / "static"; }
+
+const std::vector<std::string>& static_file_names() {
+  static const std::vector<std::string> names{"fixed_arith.hpp", "fixed_arith.cpp"};
+  return names;
+}
+
+fs::path static_source(const fs::path& templates_dir) { return static_dir(templates_dir) / "fixed_arith.cpp"; }
 
 std::string robot_identifier(const std::string& robot) {
   std::string id;

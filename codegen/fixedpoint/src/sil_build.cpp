@@ -43,9 +43,12 @@ std::vector<fs::path> sorted_sources(const fs::path& dir) {
 
 // The folder's own path is not part of the key: every file the compile
 // reads from it is, so the same content in another folder is the same object.
+// So are the static sources every controller is compiled with.
 std::string cache_key(const fs::path& generated_dir, const std::string& robot) {
   std::string material = sil_compile_command("GENERATED", robot) + '\n' + read_file(UPRIGHT_SIL_ADAPTER);
   for (const fs::path& f : sorted_sources(generated_dir)) material += f.filename().string() + '\n' + read_file(f);
+  for (const fs::path& f : sorted_sources(static_dir(UPRIGHT_TEMPLATES_DIR)))
+    material += f.filename().string() + '\n' + read_file(f);
   for (const fs::path& dir : interface_include_dirs())
     for (const fs::path& f : sorted_sources(dir / "upright")) material += f.filename().string() + '\n' + read_file(f);
   return sha256_hex(material);
@@ -85,10 +88,12 @@ void* open_once(const fs::path& library) {
 std::string sil_compile_command(const fs::path& generated_dir, const std::string& robot) {
   std::string command = fmt::format("{} {} -fPIC -shared", shell_quote(UPRIGHT_SIL_CXX), UPRIGHT_SIL_CXX_FLAGS);
   command += " -I" + shell_quote(generated_dir.string());
+  command += " -I" + shell_quote(static_dir(UPRIGHT_TEMPLATES_DIR).string());
   for (const fs::path& dir : interface_include_dirs()) command += " -I" + shell_quote(dir.string());
   command += fmt::format(" -DUPRIGHT_GENERATED_NAMESPACE={} -DUPRIGHT_GENERATED_ROBOT={}", robot_identifier(robot),
                          shell_quote("\"" + robot + "\""));
-  command += " " + shell_quote((generated_dir / "controller.cpp").string()) + " " + shell_quote(UPRIGHT_SIL_ADAPTER);
+  command += " " + shell_quote((generated_dir / "controller.cpp").string()) + " " +
+             shell_quote(static_source(UPRIGHT_TEMPLATES_DIR).string()) + " " + shell_quote(UPRIGHT_SIL_ADAPTER);
   return command;
 }
 

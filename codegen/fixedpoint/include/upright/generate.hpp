@@ -2,6 +2,7 @@
 // generated/<robot>/, deterministically and atomically.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,14 @@ struct Generation {
   FixedPointPlan plan;
   std::vector<GeneratedFile> files;  // controller.hpp, controller.cpp, params.hpp, manifest.json
 };
+
+// The sources every generated controller is compiled with, the same for
+// every robot: templates_dir/static/, its header included by controller.cpp
+// (on the include path) and its source compiled beside it. The manifest
+// lists their sha256, so that a change to them makes generated code stale.
+std::filesystem::path static_dir(const std::filesystem::path& templates_dir);
+const std::vector<std::string>& static_file_names();  // fixed_arith.hpp, fixed_arith.cpp
+std::filesystem::path static_source(const std::filesystem::path& templates_dir);  // the one to compile
 
 // C identifier of a robot name ("seed-robot" -> "seed_robot").
 std::string robot_identifier(const std::string& robot);
