@@ -5,7 +5,8 @@ add_library(upright_report
   src/svg_plot.cpp
   src/render_html.cpp)
 target_include_directories(upright_report PUBLIC include PRIVATE src)
-target_link_libraries(upright_report PRIVATE fmt::fmt)
+target_link_libraries(upright_report PRIVATE upright_mustache fmt::fmt)
+target_compile_definitions(upright_report PRIVATE UPRIGHT_TEMPLATES_DIR="${PROJECT_SOURCE_DIR}/templates")
 
 add_library(upright_report_collect
   src/report_collect.cpp
