@@ -67,17 +67,14 @@ TEST(Generate, WritesKeepsOtherFilesAndReportsStaleOnes) {
 // an edit to one makes every robot's generated folder stale.
 TEST(Generate, AChangedStaticSourceMakesTheManifestStale) {
   const auto r = test::robot("seed-robot");
-  const Generation g = generate(r.spec, r.gains, info());
-  const fs::path out = scratch("static");
-  write_generated(out.string(), g.files);
   const fs::path templates = scratch("static-templates");
   fs::copy(UPRIGHT_TEMPLATES_DIR, templates, fs::copy_options::recursive);
   std::ofstream(static_dir(templates) / static_file_names().front(), std::ios::app) << "// edited\n";
   GenerationInfo edited = info();
   edited.templates_dir = templates.string();
-  const auto stale = stale_files(out.string(), generate(r.spec, r.gains, edited).files);
-  ASSERT_EQ(stale.size(), 1u);
-  EXPECT_NE(stale[0].find("manifest.json"), std::string::npos);
+  const Generation before = generate(r.spec, r.gains, info()), after = generate(r.spec, r.gains, edited);
+  for (size_t i = 0; i < before.files.size(); ++i)
+    EXPECT_EQ(before.files[i].text == after.files[i].text, before.files[i].name != "manifest.json") << before.files[i].name;
 }
 
 TEST(Generate, FailureLeavesTheOldFiles) {
