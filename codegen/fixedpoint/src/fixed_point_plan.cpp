@@ -1,8 +1,9 @@
 // Range and error analysis of one control step, block for block as in
-// reference_controller.cpp and templates/controller.cpp.mustache. Each
-// operation here mirrors one line of the template: when a line there
-// changes, the matching analysis changes here, and the SIL test checks
-// that the two agree (measured error <= bound).
+// reference_controller.cpp and templates/controller.cpp.mustache, in the
+// arithmetic of templates/static/fixed_arith.hpp. Each operation here
+// mirrors one line of the template: when a line there changes, the matching
+// analysis changes here, and the SIL test checks that the two agree
+// (measured error <= bound).
 #include "upright/fixed_point_plan.hpp"
 
 #include "fixed_atan.hpp"
@@ -88,7 +89,7 @@ struct BoundedValue {
   double raw_mag() const { return mag() / f.lsb(); }
 };
 
-// The two products of the template: mul_hi (x int32 x k int32 / 2^32, at
+// The two products of fixed_arith.hpp: mul_hi (x int32 x k int32 / 2^32, at
 // most 3 below exact) and mul16_hi (x int16 x k int32 / 2^16, the exact floor).
 enum class ProductWidth { hi32, hi16 };
 
