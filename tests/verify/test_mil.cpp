@@ -196,7 +196,9 @@ TEST(Mil, CommittedDesignRunsToItsEnd) {
   for (size_t k = 0; k < v.run.samples.size(); ++k) ASSERT_NEAR(v.run.samples[k].time_s, k * T, 1e-9);
   EXPECT_NEAR(v.run.samples[0].tilt_rad, sc.initial_tilt_rad, 1e-12);
   EXPECT_EQ(v.run.samples.size(), static_cast<size_t>(std::lround(sc.duration_s / T)));
-  if (v.run.metrics.fell) EXPECT_NEAR(std::fabs(v.run.samples.back().tilt_rad), lying_tilt_rad(r.spec), 1 * kDeg);
+  if (v.run.metrics.fell) {
+    EXPECT_NEAR(std::fabs(v.run.samples.back().tilt_rad), lying_tilt_rad(r.spec), 1 * kDeg);
+  }
 }
 
 TEST(Mil, PushIsSpreadOverTwentyMilliseconds) {

@@ -317,6 +317,11 @@ class Analyser {
   void command_block();
   void encoder_block();
   void control_blocks();
+  BoundedValue speed_loop();
+  BoundedValue angle_loop(const BoundedValue& tilt_setpoint);
+  BoundedValue steering(const BoundedValue& wheel_speed);
+  void step_rate_outputs(const BoundedValue& wheel_setpoint);
+  void motor_pid(const BoundedValue& wheel_setpoint);
   BoundedValue lowpass(const std::string& name, const BoundedValue& in, double beta, const std::string& what);
 
   const RobotSpec& spec_;
@@ -486,12 +491,12 @@ void Analyser::encoder_block() {
   record("wheel_speed_right", "encoder_speed", "rad/s", wheel_right_, ErrorKind::free_running).is_state = true;
 }
 
-void Analyser::control_blocks() {
+// Speed PI in wheel units: error = command/r - wheel rate - tilt rate (rad/s).
+BoundedValue Analyser::speed_loop() {
   const double dt = d_.period_s;
   const auto& g = d_.gains;
   const double w_max = d_.max_wheel_speed_rad_s;
   const double r = d_.wheel_radius_m;
-  // Speed PI in wheel units: error = command/r - wheel rate - tilt rate (rad/s).
   BoundedValue wheel;
   if (plan_.dc_motor) {
     wheel = add(wheel_left_, wheel_right_, +1);
@@ -530,8 +535,15 @@ void Analyser::control_blocks() {
       sum("tilt_setpoint_sum", product("SpeedKp", ProductWidth::hi32, speed_error, g.speed_kp * r, setpoint_, "rad per wheel rad/s (kp r)", "speed_kp", Form::chosen), integ_new, +1);
   const BoundedValue sp = clamp("TiltSetpoint", sp_sum, sp_limit, "rad", LimitConstant::declared_elsewhere);
   record("tilt_setpoint", "speed_loop", "rad", sp, ErrorKind::one_step, Saturation::at_a_site).is_output = true;
+  return sp;
+}
 
-  // Angle PID in the wheel format; it runs only while armed, |tilt| <= cut-off.
+// Angle PID in the wheel format, then the acceleration limit; it runs only
+// while armed, |tilt| <= cut-off.
+BoundedValue Analyser::angle_loop(const BoundedValue& sp) {
+  const double dt = d_.period_s;
+  const auto& g = d_.gains;
+  const double w_max = d_.max_wheel_speed_rad_s;
   const int sp_shift = setpoint_.frac - angle_.frac;
   add_constant("kSetpointToTiltShift", "int8_t", sp_shift, "tilt set-point -> tilt format");
   BoundedValue sp_t = sp;
@@ -566,8 +578,13 @@ void Analyser::control_blocks() {
   BoundedValue wheel_speed = target;
   wheel_speed.err = std::max(target.err, std::fabs(step_q - step_max));
   record("wheel_speed", "angle_loop", "rad/s", wheel_speed, ErrorKind::one_step, Saturation::at_a_site).is_state = true;
+  return wheel_speed;
+}
 
-  // Steering: the turn is held as the wheel-rate difference.
+// Steering: the turn is held as the wheel-rate difference. Returns the left
+// set-point, whose bounds hold for the right one too.
+BoundedValue Analyser::steering(const BoundedValue& wheel_speed) {
+  const double r = d_.wheel_radius_m;
   BoundedValue turn = turn_command_;
   turn.f = wheel_;
   const double turn_gain = d_.half_track_m / r;
@@ -578,36 +595,44 @@ void Analyser::control_blocks() {
   const BoundedValue right = add(wheel_speed, turn, +1);
   record("wheel_setpoint_left", "steering", "rad/s", left, ErrorKind::one_step);
   record("wheel_setpoint_right", "steering", "rad/s", right, ErrorKind::one_step);
+  return left;
+}
 
-  if (!plan_.dc_motor) {
-    // counts per step x control rate = Hz, exactly.
-    const double rate_hz = 1.0 / dt;
-    if (std::fabs(rate_hz - std::round(rate_hz)) > 1e-9 || rate_hz > 32767)
-      throw FixedPointError("step_rate: the control rate must be a whole number of Hz");
-    add_constant("kWheelToStepRate", "int16_t", std::lround(rate_hz), "Hz per count/step: the control rate");
-    add_constant("kWheelToStepRateShift", "int8_t", wheel_.frac - step_rate_.frac, "wheel format -> 2^-16 count/step");
-    BoundedValue rate_l = left;
-    rate_l.f = step_rate_;
-    for (double* v : {&rate_l.lo, &rate_l.hi, &rate_l.err}) *v *= d_.counts_per_rad;
-    BoundedValue rate_r = rate_l;
-    if (wheel_.frac > step_rate_.frac) {
-      // forward and turn are shifted apart, each floor lowering its term by
-      // less than floor_hz: their difference moves either way by less than
-      // one floor, their sum down by less than two.
-      const double floor_hz = rate_hz * step_rate_.lsb();
-      rate_l.err += floor_hz;
-      rate_l.lo -= floor_hz;
-      rate_l.hi += floor_hz;
-      rate_r.err += 2 * floor_hz;
-      rate_r.lo -= 2 * floor_hz;
-    }
-    record("step_rate_left", "outputs", "Hz", rate_l, ErrorKind::one_step).is_output = true;
-    record("step_rate_right", "outputs", "Hz", rate_r, ErrorKind::one_step).is_output = true;
-    plan_.budgets.push_back({"step_rate_left", rate_l.err, spec_.fixed_point.step_rate_error_budget_hz, "Hz"});
-    plan_.budgets.push_back({"step_rate_right", rate_r.err, spec_.fixed_point.step_rate_error_budget_hz, "Hz"});
-    return;
+// Stepper: the wheel set-points as step rates (the right one bounded as the
+// left, the turn taken either way).
+void Analyser::step_rate_outputs(const BoundedValue& left) {
+  const double dt = d_.period_s;
+  // counts per step x control rate = Hz, exactly.
+  const double rate_hz = 1.0 / dt;
+  if (std::fabs(rate_hz - std::round(rate_hz)) > 1e-9 || rate_hz > 32767)
+    throw FixedPointError("step_rate: the control rate must be a whole number of Hz");
+  add_constant("kWheelToStepRate", "int16_t", std::lround(rate_hz), "Hz per count/step: the control rate");
+  add_constant("kWheelToStepRateShift", "int8_t", wheel_.frac - step_rate_.frac, "wheel format -> 2^-16 count/step");
+  BoundedValue rate_l = left;
+  rate_l.f = step_rate_;
+  for (double* v : {&rate_l.lo, &rate_l.hi, &rate_l.err}) *v *= d_.counts_per_rad;
+  BoundedValue rate_r = rate_l;
+  if (wheel_.frac > step_rate_.frac) {
+    // forward and turn are shifted apart, each floor lowering its term by
+    // less than floor_hz: their difference moves either way by less than
+    // one floor, their sum down by less than two.
+    const double floor_hz = rate_hz * step_rate_.lsb();
+    rate_l.err += floor_hz;
+    rate_l.lo -= floor_hz;
+    rate_l.hi += floor_hz;
+    rate_r.err += 2 * floor_hz;
+    rate_r.lo -= 2 * floor_hz;
   }
-  // Motor-speed PID per wheel; the error and last error in the wheel format.
+  record("step_rate_left", "outputs", "Hz", rate_l, ErrorKind::one_step).is_output = true;
+  record("step_rate_right", "outputs", "Hz", rate_r, ErrorKind::one_step).is_output = true;
+  plan_.budgets.push_back({"step_rate_left", rate_l.err, spec_.fixed_point.step_rate_error_budget_hz, "Hz"});
+  plan_.budgets.push_back({"step_rate_right", rate_r.err, spec_.fixed_point.step_rate_error_budget_hz, "Hz"});
+}
+
+// dc: the motor-speed PID per wheel; the error and last error in the wheel format.
+void Analyser::motor_pid(const BoundedValue& left) {
+  const double dt = d_.period_s;
+  const auto& g = d_.gains;
   const BoundedValue motor_error = add(left, wheel_left_, -1);
   record("motor_error_left", "motor_pid", "rad/s", motor_error, ErrorKind::one_step).is_state = true;
   record("motor_error_right", "motor_pid", "rad/s", motor_error, ErrorKind::one_step).is_state = true;
@@ -628,6 +653,12 @@ void Analyser::control_blocks() {
   record("duty_right", "motor_pid", "1", duty, ErrorKind::one_step, Saturation::at_a_site).is_output = true;
   plan_.budgets.push_back({"duty_left", duty.err, spec_.fixed_point.duty_error_budget_fraction, "1"});
   plan_.budgets.push_back({"duty_right", duty.err, spec_.fixed_point.duty_error_budget_fraction, "1"});
+}
+
+void Analyser::control_blocks() {
+  const BoundedValue wheel_setpoint = steering(angle_loop(speed_loop()));
+  if (plan_.dc_motor) motor_pid(wheel_setpoint);
+  else step_rate_outputs(wheel_setpoint);
 }
 
 FixedPointPlan Analyser::run() {

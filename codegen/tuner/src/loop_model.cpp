@@ -273,51 +273,17 @@ std::vector<Corner> robustness_corners(const RobotSpec& spec) {
 ClosedLoop::ClosedLoop(const LoopPlant& plant, const ControllerDesign& design) : plant_(plant), design_(design) {
   nx_ = plant.Ad.rows();
   nz_ = controller_states(design.structure);
-  const bool dc = design.structure == ControllerStructure::cascade_with_motor_speed_pid;
-  // The controller's matrices, read off its linear step on unit vectors.
-  Fz_ = Eigen::MatrixXd::Zero(nz_, nz_);
-  Gz_ = Eigen::MatrixXd::Zero(nz_, 3);
-  Hz_ = Eigen::VectorXd::Zero(nz_);
-  setpoint_ = Eigen::RowVectorXd::Zero(nz_ + 4);
-  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nz_);
-  for (int j = 0; j < nz_; ++j) {
-    const StepOut o = linear_step(design, Eigen::VectorXd::Unit(nz_, j), 0, 0, 0, 0);
-    Fz_.col(j) = o.z;
-    setpoint_[j] = o.setpoint;
-  }
-  for (int j = 0; j < 4; ++j) {
-    const double m[4] = {j == 0 ? 1.0 : 0.0, j == 1 ? 1.0 : 0.0, j == 2 ? 1.0 : 0.0, j == 3 ? 1.0 : 0.0};
-    const StepOut o = linear_step(design, zero, m[0], m[1], m[2], m[3]);
-    if (j < 3) Gz_.col(j) = o.z; else Hz_ = o.z;
-    setpoint_[nz_ + j] = o.setpoint;
-  }
-  applied_ = unit_row(nz_, dc ? z_duty : z_wheel);
+  dc_ = design.structure == ControllerStructure::cascade_with_motor_speed_pid;
+  applied_index_ = dc_ ? z_duty : z_wheel;
+  applied_ = unit_row(nz_, applied_index_);
+  coefficients_ = cascade_coefficients(design);
   friction_per_duty_ = plant.wheel_rate.dot(plant.Bd);  // wheel speed gained per unit duty held a period
+  read_controller_matrices();
   Eigen::MatrixXd Cm(3, nx_);
   Cm << plant.accel_tilt, plant.gyro, plant.wheel_travel;
-  // State [x_k; z_(k-1)]: the plant runs on the output computed a period ago.
-  A_ = Eigen::MatrixXd::Zero(nx_ + nz_, nx_ + nz_);
-  A_.topLeftCorner(nx_, nx_) = plant.Ad;
-  A_.topRightCorner(nx_, nz_) = plant.Bd * applied_;
-  A_.bottomLeftCorner(nz_, nx_) = Gz_ * Cm;
-  A_.bottomRightCorner(nz_, nz_) = Fz_;
-  B_ref_ = Eigen::VectorXd::Zero(nx_ + nz_);
-  B_ref_.tail(nz_) = Hz_;
-  B_noise_ = Eigen::MatrixXd::Zero(nx_ + nz_, 2);
-  B_noise_.bottomRows(nz_) = Gz_.leftCols(2);
-  // Signals as rows on the closed-loop state: tilt, ground speed, wheel
-  // speed (commanded for the stepper, measured for the dc motor), tilt
-  // set-point (without its speed-command term), torque.
-  const int n = nx_ + nz_;
-  outputs_ = Eigen::MatrixXd::Zero(5, n);
-  outputs_.block(0, 0, 1, nx_) = plant.tilt;
-  outputs_.block(1, 0, 1, nx_) = (plant.wheel_rate + plant.tilt_rate) * plant.wheel_radius_m;
-  if (dc) outputs_.block(2, 0, 1, nx_) = plant.wheel_rate;
-  else outputs_.block(2, nx_, 1, nz_) = applied_;
-  outputs_.block(3, 0, 1, nx_) = setpoint_.segment(nz_, 3) * Cm;
-  outputs_.block(3, nx_, 1, nz_) = setpoint_.head(nz_);
-  outputs_.block(4, 0, 1, nx_) = plant.torque;
-  if (dc) outputs_.block(4, nx_, 1, nz_) = plant.peak_torque_N_m * applied_;
+  close_the_loop(Cm);
+  read_output_rows(Cm);
+  break_the_loop(Cm);
   // The scenario simulations step the plant on [x; applied output] and the
   // controller by cascade_step.
   plant_step_.resize(nx_, nx_ + 1);
@@ -326,23 +292,77 @@ ClosedLoop::ClosedLoop(const LoopPlant& plant, const ControllerDesign& design) :
     padded_plant_.setZero();
     padded_plant_.topLeftCorner(nx_, nx_ + 1) = plant_step_;
   }
-  applied_index_ = dc ? z_duty : z_wheel;
-  dc_ = dc;
-  coefficients_ = cascade_coefficients(design);
+}
+
+// The controller's matrices, read off its linear step on unit vectors.
+void ClosedLoop::read_controller_matrices() {
+  Fz_ = Eigen::MatrixXd::Zero(nz_, nz_);
+  Gz_ = Eigen::MatrixXd::Zero(nz_, 3);
+  Hz_ = Eigen::VectorXd::Zero(nz_);
+  setpoint_ = Eigen::RowVectorXd::Zero(nz_ + 4);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nz_);
+  for (int j = 0; j < nz_; ++j) {
+    const StepOut o = linear_step(design_, Eigen::VectorXd::Unit(nz_, j), 0, 0, 0, 0);
+    Fz_.col(j) = o.z;
+    setpoint_[j] = o.setpoint;
+  }
+  for (int j = 0; j < 4; ++j) {
+    const double m[4] = {j == 0 ? 1.0 : 0.0, j == 1 ? 1.0 : 0.0, j == 2 ? 1.0 : 0.0, j == 3 ? 1.0 : 0.0};
+    const StepOut o = linear_step(design_, zero, m[0], m[1], m[2], m[3]);
+    if (j < 3) Gz_.col(j) = o.z; else Hz_ = o.z;
+    setpoint_[nz_ + j] = o.setpoint;
+  }
+}
+
+// State [x_k; z_(k-1)]: the plant runs on the output computed a period ago.
+// Cm: the controller's measurements (accelerometer tilt, gyro, wheel travel)
+// as rows on the plant's state.
+void ClosedLoop::close_the_loop(const Eigen::MatrixXd& Cm) {
+  A_ = Eigen::MatrixXd::Zero(nx_ + nz_, nx_ + nz_);
+  A_.topLeftCorner(nx_, nx_) = plant_.Ad;
+  A_.topRightCorner(nx_, nz_) = plant_.Bd * applied_;
+  A_.bottomLeftCorner(nz_, nx_) = Gz_ * Cm;
+  A_.bottomRightCorner(nz_, nz_) = Fz_;
+  B_ref_ = Eigen::VectorXd::Zero(nx_ + nz_);
+  B_ref_.tail(nz_) = Hz_;
+  B_noise_ = Eigen::MatrixXd::Zero(nx_ + nz_, 2);
+  B_noise_.bottomRows(nz_) = Gz_.leftCols(2);
+}
+
+// Signals as rows on the closed-loop state: tilt, ground speed, wheel speed
+// (commanded for the stepper, measured for the dc motor), tilt set-point
+// (without its speed-command term), torque; and their nonzero entries.
+void ClosedLoop::read_output_rows(const Eigen::MatrixXd& Cm) {
+  const LoopPlant& plant = plant_;
+  const int n = nx_ + nz_;
+  outputs_ = Eigen::MatrixXd::Zero(5, n);
+  outputs_.block(0, 0, 1, nx_) = plant.tilt;
+  outputs_.block(1, 0, 1, nx_) = (plant.wheel_rate + plant.tilt_rate) * plant.wheel_radius_m;
+  if (dc_) outputs_.block(2, 0, 1, nx_) = plant.wheel_rate;
+  else outputs_.block(2, nx_, 1, nz_) = applied_;
+  outputs_.block(3, 0, 1, nx_) = setpoint_.segment(nz_, 3) * Cm;
+  outputs_.block(3, nx_, 1, nz_) = setpoint_.head(nz_);
+  outputs_.block(4, 0, 1, nx_) = plant.torque;
+  if (dc_) outputs_.block(4, nx_, 1, nz_) = plant.peak_torque_N_m * applied_;
   output_start_.assign(1, 0);
   for (int i = 0; i < 5; ++i) {
     for (int j = 0; j < n; ++j)
       if (outputs_(i, j) != 0) output_column_.push_back(j), output_.push_back(outputs_(i, j));
     output_start_.push_back(static_cast<int>(output_.size()));
   }
-  // Broken at the actuator input v: plant x+ = Ad x + Bd v; controller
-  // z = Fz z_prev + Gz Cm x; the computed output Su z reaches v a period later.
+}
+
+// Broken at the actuator input v: plant x+ = Ad x + Bd v; controller
+// z = Fz z_prev + Gz Cm x; the computed output Su z reaches v a period later.
+// Kept in Hessenberg form for loop_gain.
+void ClosedLoop::break_the_loop(const Eigen::MatrixXd& Cm) {
+  const int n = nx_ + nz_;
   open_A_ = Eigen::MatrixXd::Zero(n, n);
-  open_A_.topLeftCorner(nx_, nx_) = plant.Ad;
+  open_A_.topLeftCorner(nx_, nx_) = plant_.Ad;
   open_A_.bottomLeftCorner(nz_, nx_) = Gz_ * Cm;
   open_A_.bottomRightCorner(nz_, nz_) = Fz_;
   open_B_ = Eigen::VectorXd::Zero(n);
-  open_B_.head(nx_) = plant.Bd;
+  open_B_.head(nx_) = plant_.Bd;
   open_C_.resize(n);
   open_C_ << applied_ * Gz_ * Cm, applied_ * Fz_;
   const Eigen::HessenbergDecomposition<Eigen::MatrixXd> hessenberg(open_A_);
@@ -408,97 +428,106 @@ std::vector<ResponseMetrics> ClosedLoop::simulate_metrics(const std::vector<Simu
   return out;
 }
 
-// The cases run side by side, one column each, step by step: the plant by
-// its own matrix on [x; applied output] (the plant's rows of A_, 7 or 8
-// columns instead of A_'s 15 or 16), the controller by cascade_step (the
-// controller's rows of A_ with its limits; most of them were overwritten by
-// the limits anyway). sink(case, step, signals) gets the signals (tilt,
-// ground speed, wheel, tilt set-point, torque) of each step.
+// One case of run_cases: its length, push and command, and the encoder's
+// count of the wheel's angle.
+struct ClosedLoop::CaseRun {
+  int steps = 0, push_step = -1;
+  double speed_command = 0, bias = 0, setpoint_offset = 0;
+  Eigen::VectorXd push;
+  double wheel_angle = 0, last_counts = 0;  // encoder
+};
+
+// Released at rest at the initial tilt, the DLPF settled on it, the filter
+// seeded from the accelerometer's reading of it (plus the error one noisy
+// reading may have). From boot the filter reads the accelerometer's bias as
+// tilt; a scenario that starts balanced starts trimmed, and by superposition
+// the trim drops out (exactly so without the friction and the encoder's
+// counts). x: the case's column of the closed-loop state; residual: the
+// trim's, computed on first use.
+ClosedLoop::CaseRun ClosedLoop::start_case(const SimulationCase& c, Eigen::Ref<Eigen::VectorXd> x,
+                                           Eigen::VectorXd& residual) const {
+  const double T = plant_.period_s;
+  const int n = nx_ + nz_;
+  const Scenario& sc = *c.scenario;
+  CaseRun run;
+  run.steps = static_cast<int>(std::lround(sc.duration_s / T));
+  run.push_step = sc.push_N_s != 0 ? static_cast<int>(std::lround(sc.push_at_s / T)) : -1;
+  x.head(nx_) += plant_.tilt.transpose() * sc.initial_tilt_rad;
+  x[nx_ - 3] = -standard_gravity_m_s2 * sc.initial_tilt_rad;  // accel_x after its DLPF
+  run.bias = sc.starts_balanced() ? 0.0 : plant_.accel_tilt_bias_rad;
+  x[nx_ + z_tilt] = plant_.accel_tilt.dot(x.head(nx_)) + run.bias + c.estimate_error_rad;
+  if (sc.starts_balanced() && plant_.accel_tilt_bias_rad != 0) {
+    if (residual.size() == 0) residual = trim_residual();
+    x.head(n) += residual;
+  }
+  run.speed_command = sc.speed_step_m_s;
+  run.push = Eigen::VectorXd::Zero(n);
+  run.push.head(nx_) = plant_.push_response * (sc.push_N_s / push_intervals(kPushDuration_s, T));
+  run.setpoint_offset = setpoint_[nz_ + 3] * run.speed_command + setpoint_[nz_] * run.bias;
+  return run;
+}
+
+// One period of one case: the plant by its own matrix on [x; applied output]
+// (the plant's rows of A_, 7 or 8 columns instead of A_'s 15 or 16), its
+// friction, then the controller by cascade_step on what it sampled before
+// the step (the controller's rows of A_ with its limits).
+void ClosedLoop::step_case(CaseRun& run, const double* x, double* x_next) const {
+  // The plant runs on the output computed a period ago.
+  const double applied = x[nx_ + applied_index_];
+  if (nx_ + 1 <= kPlantPadded) {
+    Eigen::Matrix<double, kPlantPadded, 1> input = Eigen::Matrix<double, kPlantPadded, 1>::Zero();
+    for (int i = 0; i < nx_; ++i) input[i] = x[i];
+    input[nx_] = applied;
+    const Eigen::Matrix<double, kPlantPadded, 1> out = padded_plant_ * input;
+    for (int i = 0; i < nx_; ++i) x_next[i] = out[i];
+  } else {
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 64, 1> input(nx_ + 1);  // on the stack
+    input << Eigen::Map<const Eigen::VectorXd>(x, nx_), applied;
+    Eigen::Map<Eigen::VectorXd>(x_next, nx_).noalias() = plant_step_ * input;
+  }
+  apply_friction(x_next);
+  double travel = 0;
+  for (int i = 0; i < nx_; ++i) travel += plant_.wheel_travel[i] * x[i];
+  if (design_.structure == ControllerStructure::cascade_with_motor_speed_pid) {
+    // The encoder counts whole counts of the wheel's angle, as the plant's
+    // floor(angle * counts/rad); the controller differences counts.
+    const double counts_per_rad = design_.counts_per_rad;
+    run.wheel_angle += travel;
+    const double counts = std::floor(run.wheel_angle * counts_per_rad);
+    travel = (counts - run.last_counts) / counts_per_rad;
+    run.last_counts = counts;
+  }
+  const double accel_tilt = plant_.accel_tilt.dot(Eigen::Map<const Eigen::VectorXd>(x, nx_)) + run.bias;
+  const double gyro = plant_.gyro.dot(Eigen::Map<const Eigen::VectorXd>(x, nx_));
+  cascade_step<cascade::Limits::applied>(coefficients_, dc_, x + nx_, accel_tilt, gyro, travel, run.speed_command,
+                                         x_next + nx_);
+}
+
+// The cases run side by side, one column each, step by step (step_case).
+// sink(case, step, signals) gets the signals (tilt, ground speed, wheel, tilt
+// set-point, torque) of each step.
 template <class Sink>
 void ClosedLoop::run_cases(const std::vector<SimulationCase>& cases, Sink&& sink) const {
-  const double T = plant_.period_s;
   const int n = nx_ + nz_, m = static_cast<int>(cases.size());
-  const int push_steps = push_intervals(kPushDuration_s, T);
-  const bool encoder = design_.structure == ControllerStructure::cascade_with_motor_speed_pid;
-  const double counts_per_rad = design_.counts_per_rad;
-  struct Run {
-    int steps = 0, push_step = -1;
-    double speed_command = 0, bias = 0, setpoint_offset = 0;
-    Eigen::VectorXd push;
-    double wheel_angle = 0, last_counts = 0;  // encoder
-  };
-  std::vector<Run> runs(m);
+  const int push_steps = push_intervals(kPushDuration_s, plant_.period_s);
+  std::vector<CaseRun> runs;
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, m), next = Eigen::MatrixXd::Zero(n, m);
   Eigen::VectorXd residual;
   int longest = 0;
   for (int c = 0; c < m; ++c) {
-    const Scenario& sc = *cases[c].scenario;
-    Run& run = runs[c];
-    run.steps = static_cast<int>(std::lround(sc.duration_s / T));
-    run.push_step = sc.push_N_s != 0 ? static_cast<int>(std::lround(sc.push_at_s / T)) : -1;
-    longest = std::max(longest, run.steps);
-    // Released at rest at the initial tilt, the DLPF settled on it, the
-    // filter seeded from the accelerometer's reading of it (plus the error
-    // one noisy reading may have). From boot the filter reads the
-    // accelerometer's bias as tilt; a scenario that starts balanced starts
-    // trimmed, and by superposition the trim drops out (exactly so without
-    // the friction and the encoder's counts).
-    auto x = X.col(c);
-    x.head(nx_) += plant_.tilt.transpose() * sc.initial_tilt_rad;
-    x[nx_ - 3] = -standard_gravity_m_s2 * sc.initial_tilt_rad;  // accel_x after its DLPF
-    run.bias = sc.starts_balanced() ? 0.0 : plant_.accel_tilt_bias_rad;
-    x[nx_ + z_tilt] = plant_.accel_tilt.dot(x.head(nx_)) + run.bias + cases[c].estimate_error_rad;
-    if (sc.starts_balanced() && plant_.accel_tilt_bias_rad != 0) {
-      if (residual.size() == 0) residual = trim_residual();
-      x.head(n) += residual;
-    }
-    run.speed_command = sc.speed_step_m_s;
-    run.push = Eigen::VectorXd::Zero(n);
-    run.push.head(nx_) = plant_.push_response * (sc.push_N_s / push_steps);
-    run.setpoint_offset = setpoint_[nz_ + 3] * run.speed_command + setpoint_[nz_] * run.bias;
+    runs.push_back(start_case(cases[c], X.col(c), residual));
+    longest = std::max(longest, runs.back().steps);
   }
-  const int nu = nx_ + 1;  // plant state and the applied controller output
-  const bool fixed = nu <= kPlantPadded;
-  Eigen::Matrix<double, kPlantPadded, 1> input = Eigen::Matrix<double, kPlantPadded, 1>::Zero();
-  Eigen::VectorXd dynamic_input(nu);
   for (int k = 0; k < longest; ++k) {
     for (int c = 0; c < m; ++c) {
-      Run& run = runs[c];
+      CaseRun& run = runs[c];
       if (k >= run.steps) continue;
       if (run.push_step >= 0 && k >= run.push_step && k < run.push_step + push_steps) X.col(c).head(n) += run.push;
-      const double* x = X.col(c).data();
-      double* x_next = next.col(c).data();
       double y[5];
-      signals(x, y);
+      signals(X.col(c).data(), y);
       y[3] += run.setpoint_offset;
       sink(c, k, y);
-      // The plant runs on the output computed a period ago.
-      const double applied = x[nx_ + applied_index_];
-      if (fixed) {
-        for (int i = 0; i < nx_; ++i) input[i] = x[i];
-        input[nx_] = applied;
-        const Eigen::Matrix<double, kPlantPadded, 1> out = padded_plant_ * input;
-        for (int i = 0; i < nx_; ++i) x_next[i] = out[i];
-      } else {
-        dynamic_input << Eigen::Map<const Eigen::VectorXd>(x, nx_), applied;
-        Eigen::Map<Eigen::VectorXd>(x_next, nx_).noalias() = plant_step_ * dynamic_input;
-      }
-      apply_friction(x_next);
-      // The controller samples the plant before the step.
-      double travel = 0;
-      for (int i = 0; i < nx_; ++i) travel += plant_.wheel_travel[i] * x[i];
-      if (encoder) {
-        // The encoder counts whole counts of the wheel's angle, as the
-        // plant's floor(angle * counts/rad); the controller differences counts.
-        run.wheel_angle += travel;
-        const double counts = std::floor(run.wheel_angle * counts_per_rad);
-        travel = (counts - run.last_counts) / counts_per_rad;
-        run.last_counts = counts;
-      }
-      const double accel_tilt = plant_.accel_tilt.dot(Eigen::Map<const Eigen::VectorXd>(x, nx_)) + run.bias;
-      const double gyro = plant_.gyro.dot(Eigen::Map<const Eigen::VectorXd>(x, nx_));
-      cascade_step<cascade::Limits::applied>(coefficients_, dc_, x + nx_, accel_tilt, gyro, travel, run.speed_command,
-                                             x_next + nx_);
+      step_case(run, X.col(c).data(), next.col(c).data());
     }
     X.swap(next);
   }

@@ -171,8 +171,15 @@ class ClosedLoop {
   int state_count() const { return static_cast<int>(A_.rows()); }
 
  private:
+  void read_controller_matrices();
+  void close_the_loop(const Eigen::MatrixXd& Cm);
+  void read_output_rows(const Eigen::MatrixXd& Cm);
+  void break_the_loop(const Eigen::MatrixXd& Cm);
+  struct CaseRun;
   template <class Sink>
   void run_cases(const std::vector<SimulationCase>& cases, Sink&& sink) const;
+  CaseRun start_case(const SimulationCase& c, Eigen::Ref<Eigen::VectorXd> x, Eigen::VectorXd& residual) const;
+  void step_case(CaseRun& run, const double* x, double* x_next) const;
   void signals(const double* X, double* y) const;
   Eigen::VectorXd trim_residual() const;
   void apply_friction(double* next) const;
