@@ -157,16 +157,9 @@ void add_corner(DesignEvaluation& e, const RobotSpec& spec, const ControllerDesi
     peaks.torque.track(m.peak_torque_fraction, where);
     if (!nominal) continue;
     e.objective += 1e-3 * m.effort;
-    ScenarioMetrics s;
-    s.scenario = sc.name;
-    s.corner = plant.corner;
-    s.settling_time_s = m.settling_time_s;
-    s.overshoot_fraction = m.overshoot_fraction;
-    s.peak_tilt_rad = m.peak_tilt_rad;
-    s.peak_step_rate_hz = m.peak_wheel_rad_s * design.counts_per_rad;
-    s.peak_wheel_accel_rad_s2 = m.peak_wheel_accel_rad_s2;
-    s.peak_torque_fraction = m.peak_torque_fraction;
-    e.metrics.nominal.push_back(s);
+    e.metrics.nominal.push_back({sc.name, plant.corner, m.settling_time_s, m.overshoot_fraction, m.peak_tilt_rad,
+                                 m.peak_wheel_rad_s * design.counts_per_rad, m.peak_wheel_accel_rad_s2,
+                                 m.peak_torque_fraction});
   }
 }
 
