@@ -152,6 +152,52 @@ ImuKinematics held_still_kinematics(double tilt_rad) {
   return k;
 }
 
+namespace {
+
+// Calibration: held still, one gyro reading per control period; the mean pitch-rate reading.
+double calibrate_gyro(Mpu6050& imu, const ImuKinematics& held, long steps, double T) {
+  double gyro_sum = 0;
+  for (long i = 1; i <= steps; ++i) {
+    imu.advance_to(i * T, held);
+    gyro_sum += imu.latest_sample().gyro_counts[1];
+  }
+  return gyro_sum / steps;
+}
+
+// What a scenario does to the robot at its step k (0 at its start): the
+// ground station's speed command, resent every command interval, and the push,
+// spread over kPushDuration_s.
+class ScenarioScript {
+ public:
+  ScenarioScript(const Scenario& sc, const MilOptions& options, double T)
+      : sc_(sc),
+        command_every_(std::max(1L, std::lround(options.command_interval_s / T))),
+        speed_command_mm_s_(static_cast<int16_t>(std::lround(sc.speed_step_m_s * 1000))),
+        push_step_(sc.push_N_s != 0 ? std::lround(sc.push_at_s / T) : -1),
+        push_steps_(push_intervals(kPushDuration_s, T)) {}
+
+  void command(long k, MilSample& s) const {
+    if (sc_.speed_step_m_s == 0 || k < 0) return;
+    s.inputs.command_received = k % command_every_ == 0;
+    s.inputs.speed_command_mm_s = speed_command_mm_s_;
+    s.speed_command_m_s = sc_.speed_step_m_s;
+  }
+
+  double push_N_s(long k) const {
+    const bool pushing = push_step_ >= 0 && k >= push_step_ && k < push_step_ + push_steps_;
+    return pushing ? sc_.push_N_s / push_steps_ : 0.0;
+  }
+
+ private:
+  const Scenario& sc_;
+  long command_every_;
+  int16_t speed_command_mm_s_;
+  long push_step_;
+  int push_steps_;
+};
+
+}  // namespace
+
 MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
                LoopController& controller, const MilOptions& options, const std::string& corner) {
   const double T = spec.mcu.control_period_s();
@@ -167,25 +213,15 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
   plant.reset(start);
   Mpu6050 imu = Mpu6050::configured_from_spec(spec.imu, options.sensor_seed);
 
-  // Calibration: held still, one gyro reading per control period.
   const ImuKinematics held = held_still_kinematics(scenario.initial_tilt_rad);
   const long calibration_steps = std::max(1L, std::lround(options.calibration_s / T));
-  double gyro_sum = 0;
-  for (long i = 1; i <= calibration_steps; ++i) {
-    imu.advance_to(i * T, held);
-    gyro_sum += imu.latest_sample().gyro_counts[1];
-  }
-  run.gyro_bias_lsb = gyro_sum / calibration_steps;
+  run.gyro_bias_lsb = calibrate_gyro(imu, held, calibration_steps, T);
   const double sensor_offset_s = calibration_steps * T;  // the chip's clock ran during calibration
   controller.reset(run.gyro_bias_lsb);
 
   const double duration = options.duration_s > 0 ? options.duration_s : scenario.duration_s;
   const long steps = std::lround(duration / T);
-  const long command_every = std::max(1L, std::lround(options.command_interval_s / T));
-  const bool commanding = scenario.speed_step_m_s != 0;
-  const int16_t speed_command_mm_s = static_cast<int16_t>(std::lround(scenario.speed_step_m_s * 1000));
-  const long push_step = scenario.push_N_s != 0 ? std::lround(scenario.push_at_s / T) : -1;
-  const int push_steps = push_intervals(kPushDuration_s, T);
+  const ScenarioScript script(scenario, options, T);
 
   ControllerOutputs applied;  // computed one period ago; zero before the first output
   const long trim_steps = scenario.starts_balanced() ? std::lround(options.trim_s / T) : 0;
@@ -201,19 +237,13 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
     MilSample s = observe(plant, spec, applied);
     s.time_s = k * T;
     s.inputs = read_inputs(imu, plant, stepper);
-    if (commanding && k >= 0) {
-      s.inputs.command_received = k % command_every == 0;
-      s.inputs.speed_command_mm_s = speed_command_mm_s;
-      s.speed_command_m_s = scenario.speed_step_m_s;
-    }
+    script.command(k, s);
     s.outputs = controller.step(s.inputs);
-
-    const bool pushing = push_step >= 0 && k >= push_step && k < push_step + push_steps;
     // Instants as i * T, never accumulated, so they do not drift.
     if (held_first_period && i == 0) {
       imu.advance_to(sensor_offset_s + T, held);
     } else {
-      actuation.advance(i * T, (i + 1) * T, applied, pushing ? scenario.push_N_s / push_steps : 0.0);
+      actuation.advance(i * T, (i + 1) * T, applied, script.push_N_s(k));
     }
     applied = s.outputs;
     if (k >= 0) run.samples.push_back(s);
