@@ -178,6 +178,45 @@ ReducedModel reduce_position(const LinearModel& lm, bool stepper) {
 
 }  // namespace
 
+namespace {
+
+// The motor's torque on the wheel as a row on the loop plant's state, and
+// what it gives at most. Stepper: the rotor's spring on its lag behind the
+// field (lag: that row) less its damping; dc: the back-EMF's drag, the duty's
+// term added per step, and the Coulomb friction as a share of full duty.
+void add_motor_torque(LoopPlant& p, const RobotSpec& spec, const Eigen::RowVectorXd& lag) {
+  if (spec.actuator.type == ActuatorType::stepper) {
+    const auto& st = spec.actuator.stepper;
+    const double holding = st.holding_torque_N_m *
+                           std::min(1.0, spec.actuator.stepper_driver.current_limit_A / st.rated_current_A);
+    p.torque = holding * st.rotor_teeth() * lag - st.damping_N_m_s_per_rad * p.wheel_rate;
+    p.peak_torque_N_m = st.pull_out_curve.front().torque_N_m;
+    return;
+  }
+  const auto& m = spec.actuator.dc_motor;
+  const double k = m.gear_ratio * m.torque_constant_N_m_per_A;
+  p.torque = -(k * k / m.winding_resistance_ohm) * p.wheel_rate;
+  p.peak_torque_N_m = k * spec.actuator.dc_driver.supply_V / m.winding_resistance_ohm;
+  p.coulomb_friction_duty = m.friction_torque_N_m / p.peak_torque_N_m;
+}
+
+// The controller's accelerometer tilt atan2(-a_x, a_z), linearised at the
+// rest reading the accelerometer's zero-g bias gives: the bias is a tilt
+// offset and, through a_z, a gain (the dc robot's +40 mg on z: 4 % less tilt
+// per m/s^2, which MIL's speed step showed as 6 % more overshoot).
+// accel_x: the row of the DLPF's accel_x on the loop plant's state.
+void add_accelerometer_tilt(LoopPlant& p, const RobotSpec& spec, const Eigen::RowVectorXd& accel_x) {
+  const auto& bias = spec.imu.accel_bias_m_s2;
+  const double ax0 = bias[0], az0 = standard_gravity_m_s2 + bias[2];
+  p.accel_tilt = accel_x * (-az0 / (ax0 * ax0 + az0 * az0));
+  p.accel_tilt_bias_rad = std::atan2(-ax0, az0);
+  p.accel_tilt_noise_rad =
+      spec.imu.accel_noise_density_m_s2_per_sqrt_hz *
+      std::sqrt(mpu6050::dlpf_design(mpu6050::Sensor::accel, spec.imu.dlpf_cfg).table_bandwidth_hz) / az0;
+}
+
+}  // namespace
+
 LoopPlant make_loop_plant(const RobotSpec& spec, const std::string& corner_name) {
   const LinearModel lm = linearize(spec).forward_submodel();
   const bool stepper = spec.actuator.type == ActuatorType::stepper;
@@ -215,30 +254,8 @@ LoopPlant make_loop_plant(const RobotSpec& spec, const std::string& corner_name)
   p.wheel_rate = unit_row(na, rm.wheel_rate);
   p.gyro = unit_row(na, ig);
   p.wheel_radius_m = spec.wheels.radius_m();
-  if (stepper) {
-    const auto& st = spec.actuator.stepper;
-    const double holding = st.holding_torque_N_m *
-                           std::min(1.0, spec.actuator.stepper_driver.current_limit_A / st.rated_current_A);
-    p.torque = holding * st.rotor_teeth() * unit_row(na, rm.lag) - st.damping_N_m_s_per_rad * p.wheel_rate;
-    p.peak_torque_N_m = st.pull_out_curve.front().torque_N_m;
-  } else {
-    const auto& m = spec.actuator.dc_motor;
-    const double k = m.gear_ratio * m.torque_constant_N_m_per_A;
-    p.torque = -(k * k / m.winding_resistance_ohm) * p.wheel_rate;  // plus the duty term, added per step
-    p.peak_torque_N_m = k * spec.actuator.dc_driver.supply_V / m.winding_resistance_ohm;
-    p.coulomb_friction_duty = m.friction_torque_N_m / p.peak_torque_N_m;
-  }
-  // The controller's accelerometer tilt atan2(-a_x, a_z), linearised at the
-  // rest reading the accelerometer's zero-g bias gives: the bias is a tilt
-  // offset and, through a_z, a gain (the dc robot's +40 mg on z: 4 % less
-  // tilt per m/s^2, which MIL's speed step showed as 6 % more overshoot).
-  const auto& bias = spec.imu.accel_bias_m_s2;
-  const double ax0 = bias[0], az0 = standard_gravity_m_s2 + bias[2];
-  p.accel_tilt = unit_row(na, ia) * (-az0 / (ax0 * ax0 + az0 * az0));
-  p.accel_tilt_bias_rad = std::atan2(-ax0, az0);
-  p.accel_tilt_noise_rad =
-      spec.imu.accel_noise_density_m_s2_per_sqrt_hz *
-      std::sqrt(mpu6050::dlpf_design(mpu6050::Sensor::accel, spec.imu.dlpf_cfg).table_bandwidth_hz) / az0;
+  add_motor_torque(p, spec, stepper ? unit_row(na, rm.lag) : Eigen::RowVectorXd());
+  add_accelerometer_tilt(p, spec, unit_row(na, ia));
   // A push changes only velocities over one period: map the full state to the reduced one.
   const Eigen::VectorXd full =
       push_response(spec, p.period_s, [&lm](const Plant& plant) { return forward_state(plant, lm); });
