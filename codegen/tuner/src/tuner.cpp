@@ -84,17 +84,15 @@ double max_violation(const DesignEvaluation& e, const ConstraintValue** worst = 
   return v;
 }
 
-// Deterministic starting points: a seeded random search over the log-gain
-// box; the candidates that stabilise the nominal loop are screened on the
-// nominal scenarios twice, by their ITAE and by their soft settling time
-// (ResponseMetrics::soft_exit_s), and the best of each screen are ranked by
-// objective and constraint violation over all corners. Both screens are
-// needed: the seed robot's fastest designs (a slow tilt-rate filter with a
-// large kd, which acts as lead on the gyro's tilt) have a poor ITAE and never
-// passed the ITAE screen; the dc robot's best start passes only that one.
-std::vector<CascadeGains> starting_points(const TuningProblem& problem, int count) {
-  const RobotSpec& spec = problem.spec();
-  const std::vector<Parameter> params = parameters(spec);
+// A random trial that the nominal loop keeps stable: its ITAE and soft settling time.
+struct Screened {
+  double itae = 0, settling_s = 0;
+  CascadeGains gains;
+};
+
+// The random search's draws, log-uniform in each parameter's box, in order
+// from a fixed seed.
+std::vector<CascadeGains> random_draws(const RobotSpec& spec, const std::vector<Parameter>& params) {
   CascadeGains base;
   base.filter_time_constant_s = spec.controller.filter_time_constant_s;
   base.motor_kp = 0.05;
@@ -102,23 +100,22 @@ std::vector<CascadeGains> starting_points(const TuningProblem& problem, int coun
   base.wheel_speed_lowpass_hz = 30;
   std::mt19937_64 engine(20261214);
   auto unit = [&engine] { return static_cast<double>(engine() >> 11) * 0x1.0p-53; };
-  struct Screened {
-    double itae = 0, settling_s = 0;
-    CascadeGains gains;
-  };
-  std::vector<Screened> stable;
   std::vector<double> x(params.size());
-  const auto& scenarios = spec.requirements.scenarios;
-  std::vector<SimulationCase> cases;
-  for (const Scenario& sc : scenarios) cases.push_back({&sc, 0.0});
-  // The draws in order, then each trial on any core; kept in draw order.
-  const int trials = random_trials(spec);
   std::vector<CascadeGains> drawn;
-  for (int trial = 0; trial < trials; ++trial) {
+  for (int trial = 0, trials = random_trials(spec); trial < trials; ++trial) {
     for (size_t i = 0; i < params.size(); ++i)
       x[i] = std::log(params[i].lo) + unit() * (std::log(params[i].hi) - std::log(params[i].lo));
     drawn.push_back(gains_of(params, x.data(), base));
   }
+  return drawn;
+}
+
+// Each draw on the nominal plant, on any core; the stable ones in draw order.
+std::vector<Screened> screen(const TuningProblem& problem, const std::vector<CascadeGains>& drawn) {
+  const RobotSpec& spec = problem.spec();
+  const auto& scenarios = spec.requirements.scenarios;
+  std::vector<SimulationCase> cases;
+  for (const Scenario& sc : scenarios) cases.push_back({&sc, 0.0});
   std::vector<std::optional<Screened>> screened_trials(drawn.size());
   parallel_for(drawn.size(), 64, [&](size_t t) {
     const CascadeGains& g = drawn[t];
@@ -134,10 +131,15 @@ std::vector<CascadeGains> starting_points(const TuningProblem& problem, int coun
     c.settling_s = soft_exit_max_s(exits);
     if (std::isfinite(c.itae) && std::isfinite(c.settling_s)) screened_trials[t] = c;
   });
+  std::vector<Screened> stable;
   for (const auto& c : screened_trials)
     if (c) stable.push_back(*c);
-  // The screens' best, each candidate once (a stable sort keeps the order
-  // deterministic). The dc robot is tuned for ITAE alone (settles_by_objective).
+  return stable;
+}
+
+// The screens' best, each candidate once (a stable sort keeps the order
+// deterministic). The dc robot is tuned for ITAE alone (settles_by_objective).
+std::vector<const Screened*> best_screened(const std::vector<Screened>& stable, const RobotSpec& spec) {
   std::vector<const Screened*> screened;
   const bool by_settling = settles_by_objective(spec);
   std::vector<double Screened::*> keys = {&Screened::itae};
@@ -150,8 +152,22 @@ std::vector<CascadeGains> starting_points(const TuningProblem& problem, int coun
     for (size_t i = 0; i < order.size() && i < take; ++i)
       if (std::find(screened.begin(), screened.end(), order[i]) == screened.end()) screened.push_back(order[i]);
   }
+  return screened;
+}
+
+// Deterministic starting points: a seeded random search over the log-gain
+// box; the candidates that stabilise the nominal loop are screened on the
+// nominal scenarios twice, by their ITAE and by their soft settling time
+// (ResponseMetrics::soft_exit_s), and the best of each screen are ranked by
+// objective and constraint violation over all corners. Both screens are
+// needed: the seed robot's fastest designs (a slow tilt-rate filter with a
+// large kd, which acts as lead on the gyro's tilt) have a poor ITAE and never
+// passed the ITAE screen; the dc robot's best start passes only that one.
+std::vector<CascadeGains> starting_points(const TuningProblem& problem, int count) {
+  const RobotSpec& spec = problem.spec();
+  const std::vector<Screened> stable = screen(problem, random_draws(spec, parameters(spec)));
   std::vector<std::pair<double, CascadeGains>> ranked;
-  for (const Screened* c : screened) {
+  for (const Screened* c : best_screened(stable, spec)) {
     const DesignEvaluation e = problem.evaluate(c->gains);
     if (e.finite) ranked.push_back({e.objective + 100 * std::max(0.0, max_violation(e)), c->gains});
   }
