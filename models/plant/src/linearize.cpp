@@ -120,22 +120,20 @@ LinearModel linearize(const RobotSpec& spec, LinearInput input, PlantOptions opt
   // The model is smooth at the rest point; a 1e-6 step leaves truncation
   // (~1e-12) and round-off (~1e-10) far below any entry we use.
   const double h = 1e-6;
-  for (int j = 0; j < n; ++j) {
-    Eigen::VectorXd plus = x0, minus = x0;
+  // Central differences along entry j of the state or of the input.
+  enum class Along { state, input };
+  auto difference = [&](int j, Along along, Eigen::MatrixXd& of_xdot, Eigen::MatrixXd& of_y) {
+    const bool of_input = along == Along::input;
+    Eigen::VectorXd plus = of_input ? u0 : x0, minus = plus;
     plus[j] += h;
     minus[j] -= h;
-    const Evaluation ep = nonlinear.evaluate(plus, u0), em = nonlinear.evaluate(minus, u0);
-    lm.A.col(j) = (ep.xdot - em.xdot) / (2 * h);
-    lm.C.col(j) = (ep.y - em.y) / (2 * h);
-  }
-  for (int j = 0; j < m; ++j) {
-    Eigen::VectorXd plus = u0, minus = u0;
-    plus[j] += h;
-    minus[j] -= h;
-    const Evaluation ep = nonlinear.evaluate(x0, plus), em = nonlinear.evaluate(x0, minus);
-    lm.B.col(j) = (ep.xdot - em.xdot) / (2 * h);
-    lm.D.col(j) = (ep.y - em.y) / (2 * h);
-  }
+    const Evaluation ep = of_input ? nonlinear.evaluate(x0, plus) : nonlinear.evaluate(plus, u0);
+    const Evaluation em = of_input ? nonlinear.evaluate(x0, minus) : nonlinear.evaluate(minus, u0);
+    of_xdot.col(j) = (ep.xdot - em.xdot) / (2 * h);
+    of_y.col(j) = (ep.y - em.y) / (2 * h);
+  };
+  for (int j = 0; j < n; ++j) difference(j, Along::state, lm.A, lm.C);
+  for (int j = 0; j < m; ++j) difference(j, Along::input, lm.B, lm.D);
   return lm;
 }
 

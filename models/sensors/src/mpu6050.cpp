@@ -210,30 +210,31 @@ std::array<double, 3> Mpu6050::noise(double input_rms) {
   return n;
 }
 
-void Mpu6050::step_accel(const ImuKinematics& truth) {
-  const DlpfDesign& design = dlpf_design(Sensor::accel, designed_cfg_);
-  const double output_rms = params_.accel_noise_density_m_s2_per_sqrt_hz * faults_.noise_multiplier *
-                            std::sqrt(design.table_bandwidth_hz);
+// What a sensor's DLPF sees: the truth plus its bias, a fault's extra bias
+// and the white noise of its density (scaled by the fault's multiplier), held
+// to full scale.
+std::array<double, 3> Mpu6050::filter_input(Sensor sensor, const std::array<double, 3>& truth,
+                                            const std::array<double, 3>& bias, const std::array<double, 3>& extra,
+                                            double noise_density, double full_scale) {
+  const DlpfDesign& design = dlpf_design(sensor, designed_cfg_);
+  const double output_rms = noise_density * faults_.noise_multiplier * std::sqrt(design.table_bandwidth_hz);
   const auto n = noise(output_rms / design.noise_gain);
-  const double full_scale = 32768.0 / accel_lsb_per_g() * kStandardGravity_m_s2;
   std::array<double, 3> input;
-  for (int i = 0; i < 3; ++i)
-    input[i] = std::clamp(truth.specific_force_m_s2[i] + params_.accel_bias_m_s2[i] + n[i], -full_scale, full_scale);
-  accel_filter_.step(input);
+  for (int i = 0; i < 3; ++i) input[i] = std::clamp(truth[i] + bias[i] + extra[i] + n[i], -full_scale, full_scale);
+  return input;
+}
+
+void Mpu6050::step_accel(const ImuKinematics& truth) {
+  const double full_scale = 32768.0 / accel_lsb_per_g() * kStandardGravity_m_s2;
+  accel_filter_.step(filter_input(Sensor::accel, truth.specific_force_m_s2, params_.accel_bias_m_s2, {0, 0, 0},
+                                  params_.accel_noise_density_m_s2_per_sqrt_hz, full_scale));
 }
 
 void Mpu6050::step_gyro(const ImuKinematics& truth) {
-  const DlpfDesign& design = dlpf_design(Sensor::gyro, designed_cfg_);
-  const double output_rms = params_.gyro_noise_density_rad_s_per_sqrt_hz * faults_.noise_multiplier *
-                            std::sqrt(design.table_bandwidth_hz);
-  const auto n = noise(output_rms / design.noise_gain);
   const double full_scale = 32768.0 / gyro_lsb_per_dps() * kRadPerDeg;
-  std::array<double, 3> input;
-  for (int i = 0; i < 3; ++i)
-    input[i] = std::clamp(truth.angular_rate_rad_s[i] + params_.gyro_bias_rad_s[i] +
-                              faults_.extra_gyro_bias_rad_s[i] + n[i],
-                          -full_scale, full_scale);
-  gyro_filter_.step(input);
+  gyro_filter_.step(filter_input(Sensor::gyro, truth.angular_rate_rad_s, params_.gyro_bias_rad_s,
+                                 faults_.extra_gyro_bias_rad_s, params_.gyro_noise_density_rad_s_per_sqrt_hz,
+                                 full_scale));
 }
 
 void Mpu6050::take_sample(double time_s, double die_temperature_C) {

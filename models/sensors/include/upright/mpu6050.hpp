@@ -296,6 +296,9 @@ class Mpu6050 {
   void run_tick(std::int64_t tick, const ImuKinematics& truth);
   void step_accel(const ImuKinematics& truth);
   void step_gyro(const ImuKinematics& truth);
+  std::array<double, 3> filter_input(mpu6050::Sensor sensor, const std::array<double, 3>& truth,
+                                     const std::array<double, 3>& bias, const std::array<double, 3>& extra,
+                                     double noise_density, double full_scale);
   void take_sample(double time_s, double die_temperature_C);
   void publish_if_idle();
   void on_config_written();
