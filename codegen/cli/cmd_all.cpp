@@ -70,6 +70,7 @@ class Pipeline {
   std::string report_path() const { return o_.report_path.empty() ? out_dir_ + "/report.html" : o_.report_path; }
 
   AllOptions o_;
+  std::string spec_text_;  // the spec file's bytes, which traceability perturbs
   RobotSpec spec_;
   report::ReportData data_;
   std::string out_dir_, design_path_;
@@ -125,7 +126,8 @@ void Pipeline::stage(const std::string& name, const std::vector<std::string>& ne
 }
 
 void Pipeline::run() {
-  spec_ = load_spec(o_.spec_path);  // a spec error ends here with status 2, nothing written
+  spec_text_ = read_spec_text(o_.spec_path);  // a spec error ends here with status 2, nothing written
+  spec_ = parse_spec(spec_text_, o_.spec_path);
   const fs::path generated_root =
       o_.generated_root.empty() ? project_paths(o_.spec_path).generated_root() : fs::path(o_.generated_root);
   out_dir_ = (generated_root / spec_.name).string();
@@ -317,7 +319,7 @@ void Pipeline::faults_stage() {
 void Pipeline::write_report() {
   if (o_.trace && data_.traceability.empty() && !design_path_.empty()) {
     try {
-      report::add_traceability(o_.spec_path, gains_, UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION, data_);
+      report::add_traceability(spec_, spec_text_, gains_, UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION, data_);
     } catch (const std::exception& e) {
       data_.traceability_method = std::string("not derived: ") + e.what();
     }

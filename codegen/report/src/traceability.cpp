@@ -6,11 +6,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <regex>
-#include <unistd.h>
 
 #include "upright/firmware_config.hpp"
 #include "upright/generate.hpp"
@@ -21,7 +18,6 @@ namespace upright::report {
 
 namespace {
 
-namespace fs = std::filesystem;
 using Constants = std::map<std::string, long long>;
 
 void parse_constants(const std::string& text, const std::string& file, Constants& out) {
@@ -30,11 +26,10 @@ void parse_constants(const std::string& text, const std::string& file, Constants
     out[file + ":" + (*it)[1].str()] = std::stoll((*it)[2]);
 }
 
-// The constants generated from the spec at `path` with `gains`; throws
-// SpecError or FixedPointError / FirmwareConfigError when it does not load or fit.
-Constants generated_constants(const std::string& path, const CascadeGains& gains, const std::string& templates_dir,
+// The constants generated from `spec` with `gains`; throws FixedPointError /
+// FirmwareConfigError when it does not fit.
+Constants generated_constants(const RobotSpec& spec, const CascadeGains& gains, const std::string& templates_dir,
                               const std::string& tool_version) {
-  const RobotSpec spec = load_spec(path);
   fixedpoint::GenerationInfo info;
   info.tool_version = tool_version;
   info.templates_dir = templates_dir;
@@ -99,17 +94,13 @@ std::vector<std::string> perturbations(const std::string& text) {
 
 }  // namespace
 
-void add_traceability(const std::string& spec_path, const CascadeGains& gains, const std::string& templates_dir,
-                      const std::string& tool_version, ReportData& data) {
-  const Constants base = generated_constants(spec_path, gains, templates_dir, tool_version);
-  YAML::Node root = YAML::LoadFile(spec_path);
+void add_traceability(const RobotSpec& spec, const std::string& spec_text, const CascadeGains& gains,
+                      const std::string& templates_dir, const std::string& tool_version, ReportData& data) {
+  const std::string& spec_path = spec.source_path;
+  const Constants base = generated_constants(spec, gains, templates_dir, tool_version);
+  YAML::Node root = YAML::Load(spec_text);
   std::vector<Leaf> leaves;
   collect_leaves(root, "", leaves);
-  // The perturbed file sits beside the original so relative references and
-  // the file name (the robot's generated/ folder) stay the same.
-  const fs::path temp = fs::path(spec_path).parent_path() / fmt::format(".{}.trace.{}.yaml",
-                                                                         fs::path(spec_path).stem().string(), ::getpid());
-  std::vector<std::string> untouched;
   int rejected = 0;
   for (Leaf& leaf : leaves) {
     const std::string original = leaf.node.Scalar();
@@ -119,12 +110,9 @@ void add_traceability(const std::string& spec_path, const CascadeGains& gains, c
     std::vector<std::string> changed;
     for (const std::string& value : tries) {
       leaf.node = value;
-      {
-        std::ofstream out(temp);
-        out << YAML::Dump(root) << '\n';
-      }
       try {
-        const Constants c = generated_constants(temp.string(), gains, templates_dir, tool_version);
+        const RobotSpec perturbed = parse_spec(YAML::Dump(root) + '\n', spec_path);
+        const Constants c = generated_constants(perturbed, gains, templates_dir, tool_version);
         for (const auto& [name, v] : c) {
           const auto it = base.find(name);
           if (it == base.end() || it->second != v) changed.push_back(name);
@@ -145,8 +133,6 @@ void add_traceability(const std::string& spec_path, const CascadeGains& gains, c
     }
     data.traceability.push_back({leaf.key, changed});
   }
-  std::error_code ec;
-  fs::remove(temp, ec);
   data.traceability_method = fmt::format(
       "Measured by perturbation: each of the {} numeric keys of {} was changed in turn (x1.1, or x0.9 when the "
       "loader rejected that; integers by at least one), the spec reloaded, the controller regenerated with the same "

@@ -471,7 +471,7 @@ RobotSpec parse_spec(const std::string& text, const std::string& file_name) {
   return spec;
 }
 
-RobotSpec load_spec(const std::string& path) {
+std::string read_spec_text(const std::string& path) {
   std::error_code ec;
   std::ifstream in(path, std::ios::binary);
   if (!std::filesystem::is_regular_file(path, ec) || !in) {
@@ -488,7 +488,9 @@ RobotSpec load_spec(const std::string& path) {
     d.message = "cannot read the spec file";
     throw SpecError({d});
   }
-  return parse_spec(bytes.str(), path);
+  return bytes.str();
 }
+
+RobotSpec load_spec(const std::string& path) { return parse_spec(read_spec_text(path), path); }
 
 }  // namespace upright

@@ -47,12 +47,13 @@ void add_cycles(const PilRun& run, const RobotSpec& spec, ReportData& data);
 
 void add_faults(const std::vector<faults::FaultOutcome>& outcomes, ReportData& data);
 
-// Traceability by perturbation: every numeric key of the spec file is
-// changed in turn (x1.1; x0.9 when the loader rejects that; integers by
-// at least one), the spec reloaded, the controller regenerated with the same
-// gains and the firmware config rendered; the integer constants of
+// Traceability by perturbation: every numeric key of the spec file's text
+// is changed in turn (x1.1; x0.9 when the loader rejects that; integers by
+// at least one), the text parsed again, the controller regenerated with the
+// same gains and the firmware config rendered; the integer constants of
 // params.hpp and upright_firmware_config.hpp that change are the key's.
-void add_traceability(const std::string& spec_path, const CascadeGains& gains, const std::string& templates_dir,
-                      const std::string& tool_version, ReportData& data);
+// Nothing is written to disk.
+void add_traceability(const RobotSpec& spec, const std::string& spec_text, const CascadeGains& gains,
+                      const std::string& templates_dir, const std::string& tool_version, ReportData& data);
 
 }  // namespace upright::report

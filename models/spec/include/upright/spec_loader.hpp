@@ -33,6 +33,11 @@ class SpecError : public std::runtime_error {
 // Loads and validates a spec file; throws SpecError.
 RobotSpec load_spec(const std::string& path);
 
+// The bytes of a spec file, for a command that needs them besides the spec
+// (parse_spec(text, path) is then load_spec(path)); throws SpecError when
+// the file is missing or unreadable.
+std::string read_spec_text(const std::string& path);
+
 // Same, from text already in memory; `file_name` is used in messages.
 RobotSpec parse_spec(const std::string& text, const std::string& file_name);
 
