@@ -32,6 +32,7 @@
 #include "upright/fault_matrix.hpp"
 #include "upright/pil_observations.hpp"
 #include "upright/report_collect.hpp"
+#include "upright/scenarios.hpp"
 #include "upright/sil_closed_loop.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/spec_summary.hpp"
@@ -268,9 +269,7 @@ void Pipeline::pil_stage() {
     failures.push_back("PIL bit-exactness");
     exactness = "NOT bit-exact";
   }
-  const Scenario* scenario = nullptr;
-  for (const Scenario& s : spec_.requirements.scenarios)
-    if (!scenario && (s.initial_tilt_rad != 0 || s.push_N_s != 0)) scenario = &s;
+  const Scenario* scenario = first_scenario_with(spec_, {Excitation::initial_tilt, Excitation::push});
   if (!scenario) throw Exit{2, "the spec has no scenario released from a tilt or pushed to run on PIL"};
   PilOptions o;
   const double arming_s = arming_estimate_s();

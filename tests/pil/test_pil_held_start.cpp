@@ -28,13 +28,13 @@
 #include "pil_test_support.hpp"
 #include "upright/design_file.hpp"
 #include "upright/mil.hpp"
+#include "upright/scenarios.hpp"
 
 namespace upright::test {
 namespace {
 
 const Scenario& tilt_scenario(const RobotSpec& spec) {
-  for (const Scenario& s : spec.requirements.scenarios)
-    if (s.initial_tilt_rad != 0) return s;
+  if (const Scenario* s = first_scenario_with(spec, {Excitation::initial_tilt})) return *s;
   throw std::runtime_error("the seed spec has no initial-tilt scenario");
 }
 

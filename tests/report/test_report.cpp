@@ -16,6 +16,7 @@
 #include "upright/design_file.hpp"
 #include "upright/report.hpp"
 #include "upright/report_collect.hpp"
+#include "upright/scenarios.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace upright::test {
@@ -52,9 +53,7 @@ const report::ReportData& short_report() {
     d.spec_summary = "seed robot (test)";
     d.gains = report::gain_rows(spec, design_file.gains);
     report::add_loop_analysis(spec, design, d);
-    Scenario push;
-    for (const Scenario& s : spec.requirements.scenarios)
-      if (s.push_N_s != 0) push = s;
+    const Scenario push = *first_scenario_with(spec, {Excitation::push});
     verify::ReferenceLoopController controller(design);
     verify::MilOptions options;
     options.duration_s = 1.5;

@@ -39,7 +39,7 @@ TEST(Mil, OutputIsAppliedOnePeriodLate) {
 
 TEST(Mil, CalibrationEstimatesTheGyroBias) {
   const auto r = test::seed_robot();
-  Scenario sc = test::scenario(r.spec, "initial_tilt_10deg");
+  Scenario sc = scenario_named(r.spec, "initial_tilt_10deg");
   sc.duration_s = 0.01;
   ReferenceLoopController controller(r.design);
   const MilRun run = run_mil(r.spec, sc, controller);
@@ -51,7 +51,7 @@ TEST(Mil, CalibrationEstimatesTheGyroBias) {
 
 TEST(Mil, RecordedInputsReplayBitForBit) {
   const auto r = test::seed_robot();
-  Scenario sc = test::scenario(r.spec, "speed_step");
+  Scenario sc = scenario_named(r.spec, "speed_step");
   sc.duration_s = 1.0;
   ReferenceLoopController controller(r.design);
   MilOptions options;
@@ -80,7 +80,7 @@ TEST(Mil, ZeroGainsFallAndFail) {
   const auto r = test::seed_robot();
   const ControllerDesign zero = make_controller_design(r.spec, CascadeGains{});
   ReferenceLoopController controller(zero);
-  const Scenario& sc = test::scenario(r.spec, "initial_tilt_10deg");
+  const Scenario& sc = scenario_named(r.spec, "initial_tilt_10deg");
   VerifiedRun v;
   v.run = run_mil(r.spec, sc, controller);
   v.checks = check_requirements(v.run.metrics, r.spec);
@@ -106,7 +106,7 @@ TEST(Mil, AFallenRobotLiesOnTheFloorToTheRunsEnd) {
     const RobotSpec spec = load_spec(test::repo(std::string("models/") + robot + ".yaml"));
     const ControllerDesign zero = make_controller_design(spec, CascadeGains{});
     ReferenceLoopController controller(zero);
-    const Scenario& sc = test::scenario(spec, "initial_tilt_10deg");
+    const Scenario& sc = scenario_named(spec, "initial_tilt_10deg");
     const MilRun run = run_mil(spec, sc, controller);
     const double T = spec.mcu.control_period_s();
     const double lying = lying_tilt_rad(spec);
@@ -185,7 +185,7 @@ TEST(Mil, CommittedDesignRunsToItsEnd) {
   // Plumbing with whatever gains are committed: the run covers the scenario
   // at the control instants to its end, fallen or not (a fallen robot lies).
   const auto r = test::seed_robot();
-  const Scenario& sc = test::scenario(r.spec, "initial_tilt_10deg");
+  const Scenario& sc = scenario_named(r.spec, "initial_tilt_10deg");
   ReferenceLoopController controller(r.design);
   VerifiedRun v;
   v.run = run_mil(r.spec, sc, controller);
@@ -206,7 +206,7 @@ TEST(Mil, PushIsSpreadOverTwentyMilliseconds) {
   const auto r = test::seed_robot();
   const ControllerDesign zero = make_controller_design(r.spec, CascadeGains{});
   ReferenceLoopController controller(zero);
-  Scenario sc = test::scenario(r.spec, "push");
+  Scenario sc = scenario_named(r.spec, "push");
   sc.duration_s = sc.push_at_s + 0.05;
   const MilRun run = run_mil(r.spec, sc, controller);
   const double T = r.spec.mcu.control_period_s();

@@ -23,7 +23,7 @@ fixedpoint::GeneratedLibrary committed_library(const std::string& robot) {
 
 TEST(SilClosedLoop, TiltWithinToleranceOfMil) {
   const auto r = test::seed_robot();
-  const Scenario& sc = test::scenario(r.spec, "initial_tilt_10deg");
+  const Scenario& sc = scenario_named(r.spec, "initial_tilt_10deg");
   ReferenceLoopController reference(r.design);
   const MilRun mil = run_mil(r.spec, sc, reference);
   ASSERT_FALSE(mil.metrics.fell) << "the committed design falls in MIL at " << mil.metrics.fell_at_s << " s";
@@ -45,7 +45,7 @@ TEST(SilClosedLoop, TracksMilOverTheFirstTenthsOfASecond) {
   // Whatever the gains do later, the first 0.3 s from 10 deg (released, the
   // controller at work) must agree: same sensor noise, same calibration.
   const auto r = test::seed_robot();
-  Scenario sc = test::scenario(r.spec, "initial_tilt_10deg");
+  Scenario sc = scenario_named(r.spec, "initial_tilt_10deg");
   sc.duration_s = 0.3;
   ReferenceLoopController reference(r.design);
   const MilRun mil = run_mil(r.spec, sc, reference);
@@ -60,7 +60,7 @@ TEST(SilClosedLoop, TracksMilOverTheFirstTenthsOfASecond) {
 
 TEST(SilClosedLoop, RecordedRunsCarryTheCalibratedBias) {
   const auto r = test::seed_robot();
-  Scenario sc = test::scenario(r.spec, "speed_step");
+  Scenario sc = scenario_named(r.spec, "speed_step");
   sc.duration_s = 0.1;
   ReferenceLoopController reference(r.design);
   VerifiedRun v;

@@ -131,7 +131,7 @@ TEST(StepPulses, MilDrivesThePlantInWholePulsesOnePeriodLate) {
 // regression, not tolerances.
 TEST(StepPulses, SpeedStepAsWithTheLinearSweep) {
   const auto r = test::seed_robot();
-  const Scenario& sc = test::scenario(r.spec, "speed_step");
+  const Scenario& sc = scenario_named(r.spec, "speed_step");
   ReferenceLoopController linear_controller(r.design), pulsed_controller(r.design);
   MilOptions options;
   const MilRun linear = run_mil(r.spec, sc, linear_controller, options);
@@ -162,7 +162,7 @@ TEST(StepPulses, AccelerometerOffsetAsWithTheLinearSweepAtAHeavyCorner) {
   for (const Corner& c : corners)
     if (c.name == name) corner = &c.spec;
   ASSERT_NE(corner, nullptr) << "no corner " << name;
-  const Scenario& sc = test::scenario(r.spec, "speed_step");
+  const Scenario& sc = scenario_named(r.spec, "speed_step");
   auto mean_offset_rad = [&](bool pulses) {
     ReferenceLoopController controller(r.design);
     MilOptions options;

@@ -25,12 +25,6 @@ inline Robot seed_robot() {
   return r;
 }
 
-inline const Scenario& scenario(const RobotSpec& spec, const std::string& name) {
-  for (const Scenario& s : spec.requirements.scenarios)
-    if (s.name == name) return s;
-  throw std::runtime_error("no scenario " + name);
-}
-
 // Step rates that change at known steps, whatever the inputs: the probe of
 // the delay and pulse tests.
 class ScriptedController : public LoopController {

@@ -8,9 +8,9 @@
 #include <stdexcept>
 
 #include "upright/actuator_laws.hpp"
-#include "upright/loop_model.hpp"
 #include "upright/lqr.hpp"
 #include "upright/plant.hpp"
+#include "upright/scenarios.hpp"
 
 namespace upright::references {
 

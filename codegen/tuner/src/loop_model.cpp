@@ -268,25 +268,6 @@ LoopPlant make_loop_plant(const RobotSpec& spec, const std::string& corner_name)
   return p;
 }
 
-std::vector<Corner> robustness_corners(const RobotSpec& spec) {
-  std::vector<Corner> corners{{"nominal", spec}};
-  const auto& r = spec.requirements.robustness;
-  for (int signs = 0; signs < 8; ++signs) {
-    const double sm = signs & 1 ? -1 : 1, sh = signs & 2 ? -1 : 1, si = signs & 4 ? -1 : 1;
-    Corner c{"", spec};
-    c.spec.body.mass_kg *= 1 + sm * r.mass_fraction;
-    c.spec.body.com_height_m *= 1 + sh * r.com_height_fraction;
-    c.spec.body.pitch_inertia_kg_m2 *= 1 + si * r.inertia_fraction;
-    c.spec.body.roll_inertia_kg_m2 *= 1 + si * r.inertia_fraction;
-    c.spec.body.yaw_inertia_kg_m2 *= 1 + si * r.inertia_fraction;
-    c.name = std::string("mass") + (sm > 0 ? "+" : "-") + std::to_string(int(std::lround(100 * r.mass_fraction))) +
-             "% com" + (sh > 0 ? "+" : "-") + std::to_string(int(std::lround(100 * r.com_height_fraction))) +
-             "% inertia" + (si > 0 ? "+" : "-") + std::to_string(int(std::lround(100 * r.inertia_fraction))) + "%";
-    corners.push_back(std::move(c));
-  }
-  return corners;
-}
-
 ClosedLoop::ClosedLoop(const LoopPlant& plant, const ControllerDesign& design) : plant_(plant), design_(design) {
   nx_ = plant.Ad.rows();
   nz_ = controller_states(design.structure);
@@ -399,10 +380,6 @@ std::vector<std::complex<double>> ClosedLoop::eigenvalues() const {
 double ClosedLoop::spectral_radius() const {
   const auto ev = eigenvalues();
   return ev.empty() ? 0.0 : std::abs(ev.front());
-}
-
-int push_intervals(double duration_s, double period_s) {
-  return std::max(1, static_cast<int>(std::lround(duration_s / period_s)));
 }
 
 Response ClosedLoop::simulate(const Scenario& scenario, double estimate_error_rad) const {

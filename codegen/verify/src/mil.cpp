@@ -6,8 +6,8 @@
 #include <optional>
 
 #include "upright/actuator_laws.hpp"
-#include "upright/loop_model.hpp"
 #include "upright/mpu6050.hpp"
+#include "upright/scenarios.hpp"
 #include "upright/step_pulses.hpp"
 
 namespace upright::verify {

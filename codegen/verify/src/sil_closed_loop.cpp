@@ -7,7 +7,8 @@
 #include <cmath>
 #include <cstdint>
 #include <utility>
-#include <stdexcept>
+
+#include "upright/scenarios.hpp"
 
 namespace upright::verify {
 
@@ -136,12 +137,6 @@ double largest_leave_one_out(const std::vector<MilRun>& runs, size_t window_samp
   double worst = 0;
   for (size_t i = 0; i < runs.size(); ++i) worst = std::max(worst, outside_extents(extents[i], extents, i));
   return worst;
-}
-
-const Scenario& scenario_named(const RobotSpec& spec, const std::string& name) {
-  for (const Scenario& s : spec.requirements.scenarios)
-    if (s.name == name) return s;
-  throw std::runtime_error("no scenario " + name);
 }
 
 }  // namespace

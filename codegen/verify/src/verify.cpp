@@ -7,8 +7,8 @@
 #include <cmath>
 #include <mutex>
 
-#include "upright/loop_model.hpp"
 #include "upright/parallel_for.hpp"
+#include "upright/scenarios.hpp"
 
 namespace upright::verify {
 

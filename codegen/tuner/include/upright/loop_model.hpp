@@ -22,6 +22,7 @@
 
 #include "upright/actuator_laws.hpp"
 #include "upright/controller_design.hpp"
+#include "upright/scenarios.hpp"
 #include "upright/spec.hpp"
 
 namespace upright {
@@ -57,25 +58,6 @@ struct LoopPlant {
 };
 
 LoopPlant make_loop_plant(const RobotSpec& spec, const std::string& corner_name = "nominal");
-
-// The spec at each robustness corner: nominal first, then every sign
-// combination of mass, CoM height and inertia.
-struct Corner {
-  std::string name;
-  RobotSpec spec;
-};
-std::vector<Corner> robustness_corners(const RobotSpec& spec);
-
-// A push is a hand's shove: its impulse spread evenly over this long, in
-// the linear model and on the nonlinear plant alike.
-inline constexpr double kPushDuration_s = 0.02;
-int push_intervals(double duration_s, double period_s);
-
-// A scenario that starts balanced (a push, a speed step) follows this long
-// of balancing from boot, in the linear model and on the nonlinear plant
-// (MilOptions::trim_s) alike: whatever of the accelerometer bias's start-up
-// transient is left after it is part of the scenario.
-inline constexpr double kTrimDuration_s = 6.0;
 
 struct Response {
   std::vector<double> time_s, tilt_rad, ground_speed_m_s, wheel_command_rad_s, tilt_setpoint_rad, torque_N_m;

@@ -21,9 +21,9 @@
 #include <vector>
 
 #include "upright/controller_design.hpp"
-#include "upright/loop_model.hpp"
 #include "upright/plant.hpp"
 #include "upright/reference_controller.hpp"
+#include "upright/scenarios.hpp"
 #include "upright/spec.hpp"
 
 namespace upright::verify {
