@@ -76,6 +76,7 @@ class Pipeline {
   report::ReportData data_;
   std::string out_dir_, design_path_;
   CascadeGains gains_;
+  TuneMetrics tune_metrics_;  // of the tuner's result or of the design file it wrote
   ControllerDesign design_;
   fixedpoint::Generation generation_;
   std::vector<VerifiedRun> mil_;
@@ -157,7 +158,9 @@ void Pipeline::tune_stage() {
   if (!o_.design_path.empty()) {
     if (!fs::exists(o_.design_path)) throw Exit{2, o_.design_path + ": no such design file"};
     design_path_ = o_.design_path;
-    gains_ = read_design_file(design_path_).gains;
+    const DesignFile design_file = read_design_file(design_path_);
+    gains_ = design_file.gains;
+    tune_metrics_ = design_file.metrics;
     data_.stages[index_ - 1].status = "skipped";
     data_.stages[index_ - 1].detail = "gains from " + design_path_;
   } else {
@@ -173,12 +176,13 @@ void Pipeline::tune_stage() {
     }
     design_path_ = write_tuned_design(o_.spec_path, spec_, result, fs::path(out_dir_).parent_path().string());
     gains_ = result.gains;
+    tune_metrics_ = result.metrics;
     data_.stages[index_ - 1].detail = "wrote " + design_path_;
   }
   data_.design_path = design_path_;
   design_ = make_controller_design(spec_, gains_);
   data_.gains = report::gain_rows(spec_, gains_);
-  report::add_loop_analysis(spec_, design_, data_);
+  report::add_loop_analysis(tune_metrics_, nominal_loop_response(spec_, design_), data_);
 }
 
 void Pipeline::generate_stage() {

@@ -52,7 +52,7 @@ const report::ReportData& short_report() {
     d.stages = {{"verify mil", "passed", 0.4, ""}, {"verify pil", "not run", 0, "not part of this test"}};
     d.spec_summary = "seed robot (test)";
     d.gains = report::gain_rows(spec, design_file.gains);
-    report::add_loop_analysis(spec, design, d);
+    report::add_loop_analysis(design_file.metrics, nominal_loop_response(spec, design), d);
     const Scenario push = *first_scenario_with(spec, {Excitation::push});
     verify::ReferenceLoopController controller(design);
     verify::MilOptions options;

@@ -3,10 +3,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <complex>
 #include <set>
 
-#include "upright/loop_model.hpp"
 
 namespace upright::report {
 
@@ -32,27 +30,11 @@ std::vector<NamedValue> gain_rows(const RobotSpec& spec, const CascadeGains& g) 
   return rows;
 }
 
-void add_loop_analysis(const RobotSpec& spec, const ControllerDesign& design, ReportData& data) {
-  const LoopPlant plant = make_loop_plant(spec);
-  const ClosedLoop loop(plant, design);
-  const LoopMargins m = loop.margins();
-  data.margins = Margins{m.gain_margin_db, m.phase_margin_deg, 1e3 * m.delay_margin_s, m.crossover_hz};
-  const double nyquist_hz = 0.5 / design.period_s;
-  const int points = 200;
-  double unwrap = 0, previous = 0;
-  for (int i = 0; i < points; ++i) {
-    const double f = 0.05 * std::pow(nyquist_hz / 0.05, i / (points - 1.0)) * (i == points - 1 ? 0.999 : 1);
-    const std::complex<double> L = loop.loop_gain(f);
-    double phase = std::arg(L) * kDeg;
-    // Unwrapped so the -180 deg crossing reads as a line, not a jump.
-    if (i > 0) {
-      while (phase + unwrap - previous > 180) unwrap -= 360;
-      while (phase + unwrap - previous < -180) unwrap += 360;
-    }
-    phase += unwrap;
-    previous = phase;
-    data.bode.push_back({f, 20 * std::log10(std::abs(L)), phase});
-  }
+void add_loop_analysis(const TuneMetrics& metrics, const std::vector<LoopFrequencyPoint>& response,
+                       ReportData& data) {
+  data.margins = Margins{metrics.gain_margin_db, metrics.phase_margin_deg, 1e3 * metrics.delay_margin_s,
+                         metrics.crossover_hz};
+  for (const LoopFrequencyPoint& p : response) data.bode.push_back({p.frequency_hz, p.magnitude_db, p.phase_deg});
 }
 
 void add_requirements(const std::vector<verify::VerifiedRun>& runs, const std::string& level, ReportData& data) {

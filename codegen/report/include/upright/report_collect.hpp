@@ -6,8 +6,10 @@
 
 #include "upright/avr_budget.hpp"
 #include "upright/controller_design.hpp"
+#include "upright/design_file.hpp"
 #include "upright/fault_matrix.hpp"
 #include "upright/fixed_point_plan.hpp"
+#include "upright/loop_response.hpp"
 #include "upright/pil_board.hpp"
 #include "upright/report.hpp"
 #include "upright/sil.hpp"
@@ -18,9 +20,10 @@ namespace upright::report {
 
 std::vector<NamedValue> gain_rows(const RobotSpec& spec, const CascadeGains& gains);
 
-// Margins and the Bode plot of the linear loop (codegen/tuner's ClosedLoop)
-// at the nominal corner, broken at the actuator input, from 0.05 Hz to Nyquist.
-void add_loop_analysis(const RobotSpec& spec, const ControllerDesign& design, ReportData& data);
+// The margins the tuner measured (its result, or the design file it wrote)
+// and the Bode plot of the same loop (nominal_loop_response).
+void add_loop_analysis(const TuneMetrics& metrics, const std::vector<LoopFrequencyPoint>& response,
+                       ReportData& data);
 
 void add_requirements(const std::vector<verify::VerifiedRun>& runs, const std::string& level, ReportData& data);
 
