@@ -1,8 +1,12 @@
 # What `upright build` needs on the host: the firmware config header
-# renderer (spec -> register values -> templates/firmware_config.hpp.mustache)
-# and the budget analysis of the AVR ELF (sections, static stack depth).
+# renderer (spec -> register values -> templates/firmware_config.hpp.mustache),
+# the budget analysis of the AVR ELF (sections, static stack depth), and the
+# build of firmware/ itself with its toolchain file and the host cmake.
 add_library(upright_avr_build
   src/firmware_config.cpp
-  src/avr_budget.cpp)
+  src/avr_budget.cpp
+  src/firmware_build.cpp)
 target_include_directories(upright_avr_build PUBLIC include)
 target_link_libraries(upright_avr_build PUBLIC upright_spec PRIVATE upright_fixedpoint upright_mustache fmt::fmt)
+target_compile_definitions(upright_avr_build PRIVATE UPRIGHT_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware"
+  UPRIGHT_AVR_TOOLCHAIN="${PROJECT_SOURCE_DIR}/cmake/avr-toolchain.cmake" UPRIGHT_CMAKE_COMMAND="${CMAKE_COMMAND}")

@@ -14,10 +14,7 @@ target_link_libraries(upright PRIVATE upright_spec upright_cli11 fmt::fmt)
 set_target_properties(upright PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(upright PRIVATE upright_fixedpoint)
 target_link_libraries(upright PRIVATE upright_tuner)
-# upright build / flash: the AVR firmware project, its toolchain file and the host cmake.
 target_link_libraries(upright PRIVATE upright_avr_build)
-target_compile_definitions(upright PRIVATE UPRIGHT_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware"
-  UPRIGHT_AVR_TOOLCHAIN="${PROJECT_SOURCE_DIR}/cmake/avr-toolchain.cmake" UPRIGHT_CMAKE_COMMAND="${CMAKE_COMMAND}")
 target_link_libraries(upright PRIVATE upright_plant)
 target_link_libraries(upright PRIVATE upright_verify)
 target_link_libraries(upright PRIVATE upright_board)

@@ -23,13 +23,12 @@
 #include <iostream>
 #include <optional>
 
-#include "build_support.hpp"
 #include "commands.hpp"
-#include "pil_level.hpp"
 #include "pipeline.hpp"
 #include "project_paths.hpp"
 #include "upright/design_file.hpp"
 #include "upright/fault_matrix.hpp"
+#include "upright/firmware_build.hpp"
 #include "upright/pil_observations.hpp"
 #include "upright/report_collect.hpp"
 #include "upright/scenarios.hpp"
@@ -80,7 +79,7 @@ class Pipeline {
   ControllerDesign design_;
   fixedpoint::Generation generation_;
   std::vector<VerifiedRun> mil_;
-  FirmwareBuild firmware_;
+  avr::FirmwareBuild firmware_;
   std::size_t index_ = 0;
   std::optional<fixedpoint::SilOpenLoopReport> sil_report_;
   std::optional<fixedpoint::GeneratedLibrary> sil_library_;  // this run's generated code, compiled for the host
@@ -106,7 +105,11 @@ void Pipeline::stage(const std::string& name, const std::vector<std::string>& ne
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   try {
-    body();
+    try {
+      body();
+    } catch (const StepFailure& f) {
+      throw exit_for(f);
+    }
   } catch (const Exit& e) {
     s.status = "failed";
     s.seconds = seconds();
@@ -242,25 +245,21 @@ void Pipeline::sil_stage() {
 }
 
 void Pipeline::build_stage() {
-  firmware_ = build_firmware(o_.spec_path, out_dir_, o_.build_dir, UPRIGHT_TEMPLATES_DIR);
+  firmware_ = avr::build_firmware(spec_, firmware_folders(o_.spec_path, spec_.name, out_dir_, o_.build_dir),
+                                  UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION);
   std::cout << fmt::format("upright build {}: {}\n", firmware_.robot, firmware_.elf);
   report::add_memory({firmware_.sizes, firmware_.stack, firmware_.flash_limit, firmware_.ram_limit,
                       firmware_.eeprom_limit},
                      data_);
-  check_firmware_budgets(firmware_);
+  avr::check_firmware_budgets(firmware_, std::cout);
   data_.stages[index_ - 1].detail =
       fmt::format("flash {} B, RAM {} B, stack {} B", firmware_.sizes.flash(), firmware_.sizes.static_ram(),
                   firmware_.stack.worst_bytes);
 }
 
-fs::path firmware_config_header(const FirmwareBuild& b) {
-  // build_firmware renders it to <build>/config/ beside <build>/cmake/upright_firmware.elf.
-  return fs::path(b.elf).parent_path().parent_path() / "config" / "upright_firmware_config.hpp";
-}
-
 double Pipeline::arming_estimate_s() const {
   return faults::arming_deadline_s(
-      spec_, faults::FirmwareConstants::from_header(firmware_config_header(firmware_).string()));
+      spec_, faults::FirmwareConstants::from_header(firmware_.config_header));
 }
 
 // The closed loop on the PIL board, as the report's third overlay: the
@@ -269,7 +268,7 @@ double Pipeline::arming_estimate_s() const {
 void Pipeline::pil_stage() {
   std::vector<std::string> failures;
   std::string exactness = "bit-exact";
-  if (!verify_pil_level(o_.spec_path, spec_, design_, mil_, sil_library(), {out_dir_, o_.build_dir})) {
+  if (!pil_level_bit_exact(spec_, design_, mil_, sil_library(), firmware_.harness_elf)) {
     failures.push_back("PIL bit-exactness");
     exactness = "NOT bit-exact";
   }
@@ -305,7 +304,7 @@ void Pipeline::faults_stage() {
     return;
   }
   const faults::FaultContext context{spec_, firmware_.elf,
-                                     faults::FirmwareConstants::from_header(firmware_config_header(firmware_).string())};
+                                     faults::FirmwareConstants::from_header(firmware_.config_header)};
   std::vector<faults::FaultOutcome> outcomes;
   int failed = 0;
   for (const faults::FaultCase& c : faults::fault_matrix(spec_)) {

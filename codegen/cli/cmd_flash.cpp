@@ -13,8 +13,10 @@
 #include <filesystem>
 #include <iostream>
 
-#include "build_support.hpp"
 #include "commands.hpp"
+#include "project_paths.hpp"
+#include "upright/firmware_build.hpp"
+#include "upright/run_command.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace upright::cli {
@@ -39,7 +41,8 @@ void run_flash(const FlashOptions& o) {
   const RobotSpec spec = load_spec(o.spec_path);
   if (o.port.empty())
     throw Exit{2, "upright flash: no serial port given: pass --port (e.g. --port /dev/ttyUSB0)"};
-  const std::string hex = o.hex.empty() ? default_hex_path(o.spec_path, o.build_dir) : fs::absolute(o.hex).string();
+  const avr::FirmwareFolders folders = firmware_folders(o.spec_path, spec.name, "", o.build_dir);
+  const std::string hex = o.hex.empty() ? avr::firmware_hex_path(folders.build_dir).string() : fs::absolute(o.hex).string();
   // -D: the bootloader erases each page as it writes it (and cannot chip-erase).
   const std::string command =
       fmt::format("{} -p {} -c {} -P {} -b {} -D -U flash:w:{}:i", shell_quote(o.avrdude), avrdude_part(spec.mcu.model),
@@ -54,7 +57,7 @@ void run_flash(const FlashOptions& o) {
   if (!fs::exists(hex)) {
     if (!o.hex.empty()) throw Exit{2, "upright flash: no such HEX file: " + hex};
     std::cout << "upright flash: " << hex << " missing; building it first\n";
-    build_firmware(o.spec_path, "", o.build_dir, UPRIGHT_TEMPLATES_DIR);
+    avr::build_firmware(spec, folders, UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION);
   }
   std::cout << command << "\n" << std::flush;
   const CommandResult r = run_captured(command);

@@ -18,26 +18,20 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
 
-#include "build_support.hpp"
 #include "commands.hpp"
-#include "pil_level.hpp"
-#include "upright/controller_harness.hpp"
+#include "project_paths.hpp"
+#include "upright/firmware_build.hpp"
 #include "upright/pil_board.hpp"
-#include "upright/pil_vectors.hpp"
-#include "upright/sil.hpp"
-#include "upright/sil_closed_loop.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace upright::cli {
 
 namespace {
-
 
 struct PilCliOptions {
   std::string spec_path, drive_path, fault, csv_path, vcd_path, build_dir, generated_dir;
@@ -144,7 +138,8 @@ void run_pil_command(const PilCliOptions& c) {
   if (!(c.seconds > 0) || c.seconds > 600) throw Exit{2, "upright pil: --seconds must be in (0, 600]"};
   if (std::fabs(c.initial_tilt_deg) >= 80) throw Exit{2, "upright pil: --initial-tilt-deg must be within +-80"};
   std::cerr << fmt::format("upright pil {}: building the firmware\n", spec.name);
-  const FirmwareBuild build = build_firmware(c.spec_path, c.generated_dir, c.build_dir, UPRIGHT_TEMPLATES_DIR);
+  const avr::FirmwareBuild build = avr::build_firmware(
+      spec, firmware_folders(c.spec_path, spec.name, c.generated_dir, c.build_dir), UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION);
 
   PilOptions o;
   o.seconds = c.seconds;
@@ -230,39 +225,6 @@ void run_pil_command(const PilCliOptions& c) {
 }
 
 }  // namespace
-
-bool verify_pil_level(const std::string& spec_path, const RobotSpec& spec, const ControllerDesign& design,
-                      const std::vector<verify::VerifiedRun>& mil, const fixedpoint::GeneratedLibrary& host_library,
-                      const FirmwareFolders& folders, std::size_t samples) {
-  std::vector<verify::VerifiedRun> nominal;
-  for (const verify::VerifiedRun& v : mil)
-    if (v.run.corner == "nominal") nominal.push_back(v);
-  std::vector<HarnessRun> runs;
-  std::size_t recorded = 0;
-  for (const fixedpoint::SilRun& r : verify::recorded_sil_runs(nominal)) {
-    if (recorded >= samples) break;
-    HarnessRun h = verify::harness_run(r);
-    if (h.steps.size() > samples - recorded) h.steps.resize(samples - recorded);
-    recorded += h.steps.size();
-    runs.push_back(std::move(h));
-  }
-  if (recorded < samples)
-    for (const fixedpoint::SilRun& r : fixedpoint::make_sil_runs(design, samples - recorded, 42))
-      runs.push_back(verify::harness_run(r));
-
-  std::cerr << fmt::format("pil: building the firmware and the controller harness for {}\n", spec.name);
-  const FirmwareBuild build =
-      build_firmware(spec_path, folders.generated_dir, folders.build_dir, UPRIGHT_TEMPLATES_DIR);
-  const std::string elf = (std::filesystem::path(build.elf).parent_path() / "upright_controller_harness.elf").string();
-  std::shared_ptr<fixedpoint::GeneratedController> generated = host_library.make();
-  const HostController host = verify::host_controller(generated, spec.actuator.type);
-  std::cerr << fmt::format("pil: {} samples ({} recorded in the nominal MIL runs, {} random and extreme) on {}\n",
-                           samples, recorded, samples - recorded, elf);
-  ControllerHarness avr(elf, spec.mcu.clock_hz);
-  const HarnessComparison c = compare_on_avr(avr, host, runs);
-  std::cout << c.text();
-  return c.bit_exact();
-}
 
 void add_pil_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("pil", "Run the firmware ELF on the simulated ATmega328P wired to the simulated robot");

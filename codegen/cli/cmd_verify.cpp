@@ -16,11 +16,12 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "pil_level.hpp"
 #include "pipeline.hpp"
 #include "project_paths.hpp"
 #include "upright/design_file.hpp"
+#include "upright/firmware_build.hpp"
 #include "upright/generate.hpp"
+#include "upright/pil_level.hpp"
 #include "upright/sha256.hpp"
 #include "upright/sil_closed_loop.hpp"
 #include "upright/spec_loader.hpp"
@@ -116,6 +117,14 @@ bool print_comparison_with_mil(const RobotSpec& spec, const std::vector<Verified
   return comparison.within;
 }
 
+// Builds the firmware and its controller harness from generated_dir; returns the harness ELF.
+std::string pil_harness(const std::string& spec_path, const RobotSpec& spec, const fs::path& generated_dir) {
+  std::cerr << fmt::format("pil: building the firmware and the controller harness for {}\n", spec.name);
+  return avr::build_firmware(spec, firmware_folders(spec_path, spec.name, generated_dir.string(), ""),
+                             UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION)
+      .harness_elf;
+}
+
 void run_verify(const VerifyOptions& o) {
   const RobotSpec spec = load_spec(o.spec_path);
   const fs::path generated_dir = project_paths(o.spec_path).generated_dir(spec.name);
@@ -144,7 +153,7 @@ void run_verify(const VerifyOptions& o) {
   verify::MilOptions mil_options;
   mil_options.stepper_pulses = o.stepper_pulses;
   const std::vector<VerifiedRun> mil = verify::run_scenarios(spec, reference, mil_options, progress("mil"));
-  if (o.level == "pil" && !verify_pil_level(o.spec_path, spec, design, mil, *library, {generated_dir.string(), ""}))
+  if (o.level == "pil" && !pil_level_bit_exact(spec, design, mil, *library, pil_harness(o.spec_path, spec, generated_dir)))
     failures.push_back("PIL bit-exactness");
   if (o.level != "sil" && o.level != "pil") {
     std::cout << verify::requirements_table(mil, spec, "MIL");
@@ -183,6 +192,14 @@ fixedpoint::GeneratedLibrary load_generated_library(const std::string& generated
   } catch (const fixedpoint::SilBuildError& e) {
     throw Exit{1, e.what()};
   }
+}
+
+bool pil_level_bit_exact(const RobotSpec& spec, const ControllerDesign& design, const std::vector<VerifiedRun>& mil,
+                         const fixedpoint::GeneratedLibrary& host, const std::string& harness_elf) {
+  const HarnessComparison c = verify::compare_pil_level(spec, design, mil, host, harness_elf,
+                                                        [](const std::string& line) { std::cerr << "pil: " << line << '\n'; });
+  std::cout << c.text();
+  return c.bit_exact();
 }
 
 void add_verify_command(CLI::App& app) {

@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "upright/step_failure.hpp"
+
 namespace upright::cli {
 
 // Thrown by a command to end with a status and a message on stderr.
@@ -12,6 +14,11 @@ struct Exit {
   int status;
   std::string message;
 };
+
+// How a library's StepFailure ends the command.
+inline Exit exit_for(const StepFailure& failure) {
+  return {failure.kind() == FailureKind::bad_input ? 2 : 1, failure.what()};
+}
 
 void add_check_command(CLI::App& app);
 void add_tune_command(CLI::App& app);

@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   } catch (const upright::cli::Exit& e) {
     if (!e.message.empty()) std::cerr << e.message << '\n';
     return e.status;
+  } catch (const upright::StepFailure& e) {
+    std::cerr << e.what() << '\n';
+    return upright::cli::exit_for(e).status;
   } catch (const std::exception& e) {
     // A library gave up (Simbody's integrator, Eigen, Ipopt, the LQR's
     // Riccati iteration) on a spec the loader accepted: a failure of the

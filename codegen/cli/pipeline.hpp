@@ -2,12 +2,13 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
-#include "build_support.hpp"
 #include "upright/generate.hpp"
 #include "upright/sil_build.hpp"
 #include "upright/spec.hpp"
 #include "upright/tuner.hpp"
+#include "upright/verify.hpp"
 
 namespace upright::cli {
 
@@ -33,8 +34,10 @@ fixedpoint::Generation generate_from_design(const RobotSpec& spec, const std::st
 // the host compiler rejects it.
 fixedpoint::GeneratedLibrary load_generated_library(const std::string& generated_dir, const std::string& robot);
 
-// cmd_build.cpp: prints the memory budgets; throws Exit{1} when one is
-// exceeded or the stack has no static bound.
-void check_firmware_budgets(const FirmwareBuild& build);
+// cmd_verify.cpp: PIL's bit-exact check on the harness ELF, its table on
+// stdout; returns whether it is bit-exact.
+bool pil_level_bit_exact(const RobotSpec& spec, const ControllerDesign& design,
+                         const std::vector<verify::VerifiedRun>& mil, const fixedpoint::GeneratedLibrary& host,
+                         const std::string& harness_elf);
 
 }  // namespace upright::cli

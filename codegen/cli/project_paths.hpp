@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <string>
 
+#include "upright/firmware_build.hpp"
+
 namespace upright::cli {
 
 struct ProjectPaths {
@@ -22,6 +24,16 @@ inline ProjectPaths project_paths(const std::string& spec_path) {
   for (std::filesystem::path dir = spec_dir; dir.has_relative_path(); dir = dir.parent_path())
     if (dir.filename() == "models" || dir.filename() == "generated") return {dir.parent_path()};
   return {spec_dir.parent_path()};
+}
+
+// The firmware build's folders: an option given (relative to the working
+// folder) or the project's default.
+inline avr::FirmwareFolders firmware_folders(const std::string& spec_path, const std::string& robot,
+                                             const std::string& generated_dir_option,
+                                             const std::string& build_dir_option) {
+  const ProjectPaths paths = project_paths(spec_path);
+  return {generated_dir_option.empty() ? paths.generated_dir(robot) : std::filesystem::absolute(generated_dir_option),
+          build_dir_option.empty() ? paths.firmware_build_dir(robot) : std::filesystem::absolute(build_dir_option)};
 }
 
 }  // namespace upright::cli
