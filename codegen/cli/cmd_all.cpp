@@ -35,6 +35,7 @@
 #include "upright/sil_closed_loop.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/spec_summary.hpp"
+#include "upright/tune_outputs.hpp"
 
 namespace upright::cli {
 
@@ -70,7 +71,7 @@ class Pipeline {
   std::string report_path() const { return o_.report_path.empty() ? out_dir_ + "/report.html" : o_.report_path; }
 
   AllOptions o_;
-  std::string spec_text_;  // the spec file's bytes, which traceability perturbs
+  std::string spec_text_;  // the spec file's bytes: traceability perturbs them, achievable relaxes them
   RobotSpec spec_;
   report::ReportData data_;
   std::string out_dir_, design_path_;
@@ -172,12 +173,12 @@ void Pipeline::tune_stage() {
     const TuneResult result = tune(spec_, options);
     print_tune_result(spec_, result);
     if (!result.feasible) {
-      data_.achievable =
-          find_achievable_values(o_.spec_path, spec_, result, fs::path(out_dir_).parent_path().string(), &std::cerr);
+      data_.achievable = find_achievable_values(spec_, spec_text_, result, fs::path(out_dir_).parent_path(),
+                                                achievable_options(&std::cerr));
       std::cout << data_.achievable;
       throw Exit{1, fmt::format("the requirements cannot all be met; binding constraint: {}", result.binding)};
     }
-    design_path_ = write_tuned_design(o_.spec_path, spec_, result, fs::path(out_dir_).parent_path().string());
+    design_path_ = write_tuned_design(spec_, result, fs::path(out_dir_).parent_path(), UPRIGHT_VERSION);
     gains_ = result.gains;
     tune_metrics_ = result.metrics;
     data_.stages[index_ - 1].detail = "wrote " + design_path_;
@@ -189,7 +190,7 @@ void Pipeline::tune_stage() {
 }
 
 void Pipeline::generate_stage() {
-  generation_ = generate_from_design(spec_, design_path_, UPRIGHT_TEMPLATES_DIR);
+  generation_ = generate_or_exit(spec_, design_path_, UPRIGHT_TEMPLATES_DIR);
   fixedpoint::write_generated(out_dir_, generation_.files);
   report::add_fixed_point(generation_.plan, nullptr, data_);
   data_.stages[index_ - 1].detail = fmt::format("wrote {} ({} files)", out_dir_, generation_.files.size());

@@ -1,15 +1,11 @@
 // upright generate SPEC [--design FILE] [--out DIR] [--check]
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "commands.hpp"
 #include "pipeline.hpp"
 #include "project_paths.hpp"
-#include "upright/design_file.hpp"
-#include "upright/generate.hpp"
-#include "upright/sha256.hpp"
+#include "upright/generate_from_design.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace upright::cli {
@@ -23,27 +19,16 @@ struct GenerateOptions {
   bool check = false;
 };
 
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 }  // namespace
 
-fixedpoint::Generation generate_from_design(const RobotSpec& spec, const std::string& design_path,
-                                            const std::string& templates_dir) {
-  const DesignFile design = read_design_file(design_path);
-  fixedpoint::GenerationInfo info;
-  info.tool_version = UPRIGHT_VERSION;
-  info.templates_dir = templates_dir;
-  info.design_file = fs::path(design_path).filename().string();
-  info.design_sha256 = sha256_hex(file_bytes(design_path));
+fixedpoint::Generation generate_or_exit(const RobotSpec& spec, const std::string& design_path,
+                                        const std::string& templates_dir) {
   try {
-    return fixedpoint::generate(spec, design.gains, info);
+    return fixedpoint::generate_from_design(spec, design_path, templates_dir, UPRIGHT_VERSION);
   } catch (const fixedpoint::FixedPointError& e) {
     throw Exit{1, std::string("upright generate: ") + spec.name + ": " + e.what()};
+  } catch (const SpecError&) {
+    throw;  // the design file's diagnostics, status 2
   } catch (const std::runtime_error& e) {
     throw Exit{2, std::string("upright generate: ") + e.what()};
   }
@@ -57,7 +42,7 @@ void run_generate(const GenerateOptions& o) {
   const std::string design_path = o.design_path.empty() ? (fs::path(out_dir) / "design.yaml").string() : o.design_path;
   if (!fs::exists(design_path))
     throw Exit{2, design_path + ": no design file; run `upright tune " + o.spec_path + "` first or pass --design"};
-  const fixedpoint::Generation g = generate_from_design(spec, design_path, o.templates_dir);
+  const fixedpoint::Generation g = generate_or_exit(spec, design_path, o.templates_dir);
   if (o.check) {
     const std::vector<std::string> stale = fixedpoint::stale_files(out_dir, g.files);
     if (stale.empty()) {

@@ -1,18 +1,13 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
-#include <filesystem>
 #include <iostream>
-#include <sstream>
 
 #include "commands.hpp"
 #include "pipeline.hpp"
 #include "project_paths.hpp"
-#include "upright/achievable.hpp"
-#include "upright/file_io.hpp"
-#include "upright/design_file.hpp"
 #include "upright/spec_loader.hpp"
-#include "upright/tuner.hpp"
+#include "upright/tune_outputs.hpp"
 #include "upright/verify.hpp"
 
 namespace upright::cli {
@@ -41,36 +36,11 @@ void print_tune_result(const RobotSpec& spec, const TuneResult& r) {
   fmt::print("  {} Ipopt iterations in {:.2f} s\n", m.iterations, m.tuning_time_s);
 }
 
-std::string write_tuned_design(const std::string& spec_path, const RobotSpec& spec, const TuneResult& result,
-                               const std::string& generated_root) {
-  DesignFile design;
-  design.tool_version = UPRIGHT_VERSION;
-  design.robot = spec.name;
-  design.spec_path = spec_path;
-  design.spec_sha256 = spec.source_sha256;
-  design.gains = result.gains;
-  design.metrics = result.metrics;
-  const std::string path = (std::filesystem::path(generated_root) / spec.name / "design.yaml").string();
-  write_design_file(path, design);
-  return path;
-}
-
-std::string find_achievable_values(const std::string& spec_path, const RobotSpec& spec, const TuneResult& failed,
-                                   const std::string& generated_root, std::ostream* progress) {
+AchievableOptions achievable_options(std::ostream* progress) {
   AchievableOptions o;
   o.progress = progress;
   o.check_on_plant = verify::mil_measurement;
-  const Achievable a = find_achievable(spec, read_file(spec_path), spec_path, failed, o);
-  std::string out = fmt::format("what {} can meet (found in {:.1f} s):\n{}", spec.name, a.seconds, a.table());
-  if (a.spec_text.empty()) return out;
-  const std::string path = (std::filesystem::path(generated_root) / spec.name / "achievable.yaml").string();
-  std::string header = fmt::format("# upright tune {}: the requirements cannot all be met; this copy relaxes\n"
-                                   "# them to what the tuner reaches ({}).\n#\n",
-                                   spec_path, a.copy_feasible ? "its tune and MIL meet every requirement" : "it still fails");
-  std::istringstream lines(a.table());
-  for (std::string line; std::getline(lines, line);) header += "# " + line + "\n";
-  write_file_atomically(path, header + "\n" + a.spec_text);
-  return out + "wrote " + path + "\n";
+  return o;
 }
 
 void add_tune_command(CLI::App& app) {
@@ -94,7 +64,8 @@ void add_tune_command(CLI::App& app) {
                   "this total (default 50)")
       ->check(CLI::Range(1, 1000));
   cmd->callback([args] {
-    const RobotSpec spec = load_spec(args->spec);
+    const std::string spec_text = read_spec_text(args->spec);
+    const RobotSpec spec = parse_spec(spec_text, args->spec);
     TuneOptions options = args->options;
     options.progress = args->quiet ? nullptr : &std::cerr;
     const TuneResult result = tune(spec, options);
@@ -103,11 +74,12 @@ void add_tune_command(CLI::App& app) {
         args->generated.empty() ? project_paths(args->spec).generated_root().string() : args->generated;
     if (!result.feasible) {
       if (args->achievable)
-        std::cout << find_achievable_values(args->spec, spec, result, generated_root, options.progress);
+        std::cout << find_achievable_values(spec, spec_text, result, generated_root,
+                                            achievable_options(options.progress));
       throw Exit{1, fmt::format("upright tune: the requirements of {} cannot all be met; binding constraint: {}",
                                 args->spec, result.binding)};
     }
-    fmt::print("wrote {}\n", write_tuned_design(args->spec, spec, result, generated_root));
+    fmt::print("wrote {}\n", write_tuned_design(spec, result, generated_root, UPRIGHT_VERSION));
   });
 }
 

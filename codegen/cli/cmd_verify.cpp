@@ -13,16 +13,14 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
-#include <sstream>
 
 #include "commands.hpp"
 #include "pipeline.hpp"
 #include "project_paths.hpp"
 #include "upright/design_file.hpp"
 #include "upright/firmware_build.hpp"
-#include "upright/generate.hpp"
+#include "upright/generate_from_design.hpp"
 #include "upright/pil_level.hpp"
-#include "upright/sha256.hpp"
 #include "upright/sil_closed_loop.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/verify.hpp"
@@ -42,13 +40,6 @@ struct VerifyOptions {
 
 constexpr double kDeg = degrees_per_radian;
 
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void write_csvs(const std::string& dir, const std::string& level, const std::vector<VerifiedRun>& runs) {
   if (dir.empty()) return;
   for (const VerifiedRun& v : runs) {
@@ -62,16 +53,10 @@ void write_csvs(const std::string& dir, const std::string& level, const std::vec
 }
 
 // The generated code SIL compiles must be the one this design gives.
-void check_generated_is_fresh(const RobotSpec& spec, const CascadeGains& gains, const std::string& design_path,
-                              const fs::path& generated_dir) {
-  fixedpoint::GenerationInfo info;
-  info.tool_version = UPRIGHT_VERSION;
-  info.templates_dir = UPRIGHT_TEMPLATES_DIR;
-  info.design_file = fs::path(design_path).filename().string();
-  info.design_sha256 = sha256_hex(file_bytes(design_path));
+void check_generated_is_fresh(const RobotSpec& spec, const std::string& design_path, const fs::path& generated_dir) {
   fixedpoint::Generation g;
   try {
-    g = fixedpoint::generate(spec, gains, info);
+    g = fixedpoint::generate_from_design(spec, design_path, UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION);
   } catch (const fixedpoint::FixedPointError& e) {
     throw Exit{1, std::string("upright verify: ") + spec.name + ": " + e.what()};
   }
@@ -141,7 +126,7 @@ void run_verify(const VerifyOptions& o) {
   const bool sil = o.level == "sil" || o.level == "all";
   std::optional<fixedpoint::GeneratedLibrary> library;
   if (sil || o.level == "pil") {
-    check_generated_is_fresh(spec, design_file.gains, design_path, generated_dir);
+    check_generated_is_fresh(spec, design_path, generated_dir);
     library = load_generated_library(generated_dir.string(), spec.name);
   }
   auto progress = [](const std::string& level) {

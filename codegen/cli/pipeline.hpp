@@ -1,9 +1,11 @@
 // Pieces of the sub-commands that `upright all` calls as stages.
 #pragma once
 
+#include <ostream>
 #include <string>
 #include <vector>
 
+#include "upright/achievable.hpp"
 #include "upright/generate.hpp"
 #include "upright/sil_build.hpp"
 #include "upright/spec.hpp"
@@ -14,20 +16,16 @@ namespace upright::cli {
 
 // cmd_tune.cpp: the gains and linear-model metrics as `upright tune` prints them.
 void print_tune_result(const RobotSpec& spec, const TuneResult& result);
-// cmd_tune.cpp: writes <generated_root>/<robot>/design.yaml; returns its path.
-std::string write_tuned_design(const std::string& spec_path, const RobotSpec& spec, const TuneResult& result,
-                               const std::string& generated_root);
 
-// cmd_tune.cpp: after a failed tune, the achievable-values analysis; writes
-// <generated_root>/<robot>/achievable.yaml when it finds a relaxation and
-// returns the table.
-std::string find_achievable_values(const std::string& spec_path, const RobotSpec& spec, const TuneResult& failed,
-                                   const std::string& generated_root, std::ostream* progress);
+// cmd_tune.cpp: the achievable-values analysis as `upright tune` runs it
+// after a failed tune (each relaxed copy checked by MIL too).
+AchievableOptions achievable_options(std::ostream* progress);
 
-// cmd_generate.cpp: the generation for a design file; throws Exit (1: the
-// design does not fit fixed point, 2: bad input).
-fixedpoint::Generation generate_from_design(const RobotSpec& spec, const std::string& design_path,
-                                            const std::string& templates_dir);
+// cmd_generate.cpp: fixedpoint::generate_from_design, its failures as
+// `upright generate` ends with them (1: the design does not fit fixed point,
+// 2: bad input).
+fixedpoint::Generation generate_or_exit(const RobotSpec& spec, const std::string& design_path,
+                                        const std::string& templates_dir);
 
 // cmd_verify.cpp: SIL's compile of the generated code in generated_dir (or
 // its cached object), with a progress line on stderr; throws Exit{1} when

@@ -4,6 +4,7 @@ add_library(upright_fixedpoint
   src/fixed_atan.cpp
   src/fixed_point_plan.cpp
   src/generate.cpp
+  src/generate_from_design.cpp
   src/sil.cpp
   src/sil_build.cpp)
 target_include_directories(upright_fixedpoint PUBLIC include)

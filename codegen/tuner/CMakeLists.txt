@@ -4,7 +4,8 @@ add_library(upright_tuner
   src/tuning_problem.cpp
   src/tuner.cpp
   src/achievable.cpp
-  src/loop_response.cpp)
+  src/loop_response.cpp
+  src/tune_outputs.cpp)
 target_include_directories(upright_tuner PUBLIC include)
 target_link_libraries(upright_tuner PUBLIC upright_spec upright_controller upright_plant upright_sensors Eigen3::Eigen
   PRIVATE upright_fixedpoint PkgConfig::IPOPT fmt::fmt OpenMP::OpenMP_CXX)

@@ -1,0 +1,22 @@
+#include "upright/generate_from_design.hpp"
+
+#include <filesystem>
+
+#include "upright/design_file.hpp"
+#include "upright/file_io.hpp"
+#include "upright/sha256.hpp"
+
+namespace upright::fixedpoint {
+
+Generation generate_from_design(const RobotSpec& spec, const std::string& design_path, const std::string& templates_dir,
+                                const std::string& tool_version) {
+  const DesignFile design = read_design_file(design_path);
+  GenerationInfo info;
+  info.tool_version = tool_version;
+  info.templates_dir = templates_dir;
+  info.design_file = std::filesystem::path(design_path).filename().string();
+  info.design_sha256 = sha256_hex(read_file(design_path));
+  return generate(spec, design.gains, info);
+}
+
+}  // namespace upright::fixedpoint
