@@ -16,7 +16,7 @@
 // generated code (or reuse its cached object: sil_build.hpp).
 #include <fmt/format.h>
 
-#include <algorithm>
+#include <array>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -49,6 +49,16 @@ struct AllOptions {
   bool faults = true, trace = true, keep_going = false;
 };
 
+// In the order they run.
+enum class Stage { tune, generate, verify_mil, verify_sil, build, verify_pil, fault_matrix, report };
+
+// In Stage's order, as the progress lines and the report name them.
+constexpr std::array<const char*, 8> kStageNames = {"tune",  "generate",   "verify mil",   "verify sil",
+                                                    "build", "verify pil", "fault matrix", "report"};
+
+std::size_t position(Stage stage) { return static_cast<std::size_t>(stage); }
+std::string name_of(Stage stage) { return kStageNames.at(position(stage)); }
+
 // The stages in order; each reports into the ReportData as it goes.
 class Pipeline {
  public:
@@ -56,8 +66,9 @@ class Pipeline {
   void run();
 
  private:
-  // Runs one stage unless a stage it needs failed; `needs` are stage names.
-  void stage(const std::string& name, const std::vector<std::string>& needs, const std::function<void()>& body);
+  // Runs one stage unless a stage it needs failed.
+  void run_stage(Stage stage, std::initializer_list<Stage> needs, const std::function<void()>& body);
+  report::Stage& record(Stage stage) { return data_.stages.at(position(stage)); }
   void tune_stage();
   void generate_stage();
   void mil_stage();
@@ -81,28 +92,26 @@ class Pipeline {
   fixedpoint::Generation generation_;
   std::vector<VerifiedRun> mil_;
   avr::FirmwareBuild firmware_;
-  std::size_t index_ = 0;
+  Stage running_ = Stage::tune;  // write_report is the report stage, or the end after a failed one
   std::optional<fixedpoint::SilOpenLoopReport> sil_report_;
   std::optional<fixedpoint::GeneratedLibrary> sil_library_;  // this run's generated code, compiled for the host
   std::optional<Exit> first_failure_;  // --keep-going: the first stage's failure, rethrown at the end
 };
 
-const std::vector<std::string> kStages = {"tune", "generate", "verify mil", "verify sil", "build",
-                                          "verify pil", "fault matrix", "report"};
-
 void progress(const std::string& line) { std::cerr << "upright all: " << line << std::endl; }
 
-void Pipeline::stage(const std::string& name, const std::vector<std::string>& needs,
-                     const std::function<void()>& body) {
-  ++index_;
-  report::Stage& s = data_.stages.at(index_ - 1);
-  for (const report::Stage& before : data_.stages)
-    if (std::find(needs.begin(), needs.end(), before.name) != needs.end() && before.status == "failed") {
-      s.detail = "needs " + before.name + ", which failed";
-      progress(fmt::format("[{}/{}] {} not run: {}", index_, kStages.size(), name, s.detail));
+void Pipeline::run_stage(Stage stage, std::initializer_list<Stage> needs, const std::function<void()>& body) {
+  running_ = stage;
+  const std::size_t number = position(stage) + 1;
+  const std::string name = name_of(stage);
+  report::Stage& s = record(stage);
+  for (const Stage need : needs)
+    if (record(need).status == "failed") {
+      s.detail = "needs " + name_of(need) + ", which failed";
+      progress(fmt::format("[{}/{}] {} not run: {}", number, kStageNames.size(), name, s.detail));
       return;
     }
-  progress(fmt::format("[{}/{}] {} ...", index_, kStages.size(), name));
+  progress(fmt::format("[{}/{}] {} ...", number, kStageNames.size(), name));
   const auto start = std::chrono::steady_clock::now();
   auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   try {
@@ -115,19 +124,19 @@ void Pipeline::stage(const std::string& name, const std::vector<std::string>& ne
     s.status = "failed";
     s.seconds = seconds();
     s.detail = e.message;
-    progress(fmt::format("[{}/{}] {} FAILED after {:.1f} s (exit {}): {}", index_, kStages.size(), name, s.seconds,
+    progress(fmt::format("[{}/{}] {} FAILED after {:.1f} s (exit {}): {}", number, kStageNames.size(), name, s.seconds,
                          e.status, e.message));
     const Exit failure{e.status, fmt::format("upright all: stopped at {}: {}", name, e.message)};
-    if (e.status == 1 && o_.keep_going && name != "report") {
+    if (e.status == 1 && o_.keep_going && stage != Stage::report) {
       if (!first_failure_) first_failure_ = failure;
       return;
     }
-    if (e.status == 1 && name != "report") write_report();
+    if (e.status == 1 && stage != Stage::report) write_report();
     throw failure;
   }
   s.seconds = seconds();
   if (s.status.empty() || s.status == "not run") s.status = "passed";
-  progress(fmt::format("[{}/{}] {} {} ({:.1f} s){}", index_, kStages.size(), name, s.status, s.seconds,
+  progress(fmt::format("[{}/{}] {} {} ({:.1f} s){}", number, kStageNames.size(), name, s.status, s.seconds,
                        s.detail.empty() ? "" : ": " + s.detail));
 }
 
@@ -142,18 +151,18 @@ void Pipeline::run() {
   data_.spec_sha256 = spec_.source_sha256;
   data_.tool_version = std::string("upright ") + UPRIGHT_VERSION;
   data_.spec_summary = summary_text(spec_);
-  for (const std::string& n : kStages) data_.stages.push_back({n, "not run", 0, ""});
+  for (const char* name : kStageNames) data_.stages.push_back({name, "not run", 0, ""});
   data_.notes.push_back("PIL's I2C timing is approximate: simavr 1.6 gives every TWI byte a fixed 9 us and its own "
                         "status codes (docs/FINDINGS.md).");
 
-  stage("tune", {}, [&] { tune_stage(); });
-  stage("generate", {"tune"}, [&] { generate_stage(); });
-  stage("verify mil", {"tune"}, [&] { mil_stage(); });
-  stage("verify sil", {"generate"}, [&] { sil_stage(); });
-  stage("build", {"generate"}, [&] { build_stage(); });
-  stage("verify pil", {"build"}, [&] { pil_stage(); });
-  stage("fault matrix", {"build"}, [&] { faults_stage(); });
-  stage("report", {}, [&] { write_report(); });
+  run_stage(Stage::tune, {}, [&] { tune_stage(); });
+  run_stage(Stage::generate, {Stage::tune}, [&] { generate_stage(); });
+  run_stage(Stage::verify_mil, {Stage::tune}, [&] { mil_stage(); });
+  run_stage(Stage::verify_sil, {Stage::generate}, [&] { sil_stage(); });
+  run_stage(Stage::build, {Stage::generate}, [&] { build_stage(); });
+  run_stage(Stage::verify_pil, {Stage::build}, [&] { pil_stage(); });
+  run_stage(Stage::fault_matrix, {Stage::build}, [&] { faults_stage(); });
+  run_stage(Stage::report, {}, [&] { write_report(); });
   if (first_failure_) throw *first_failure_;
   std::cout << fmt::format("upright all: {} passes every stage; report {}\n", spec_.name, report_path());
 }
@@ -165,8 +174,8 @@ void Pipeline::tune_stage() {
     const DesignFile design_file = read_design_file(design_path_);
     gains_ = design_file.gains;
     tune_metrics_ = design_file.metrics;
-    data_.stages[index_ - 1].status = "skipped";
-    data_.stages[index_ - 1].detail = "gains from " + design_path_;
+    record(Stage::tune).status = "skipped";
+    record(Stage::tune).detail = "gains from " + design_path_;
   } else {
     TuneOptions options;
     options.progress = &std::cerr;
@@ -181,7 +190,7 @@ void Pipeline::tune_stage() {
     design_path_ = write_tuned_design(spec_, result, fs::path(out_dir_).parent_path(), UPRIGHT_VERSION);
     gains_ = result.gains;
     tune_metrics_ = result.metrics;
-    data_.stages[index_ - 1].detail = "wrote " + design_path_;
+    record(Stage::tune).detail = "wrote " + design_path_;
   }
   data_.design_path = design_path_;
   design_ = make_controller_design(spec_, gains_);
@@ -193,7 +202,7 @@ void Pipeline::generate_stage() {
   generation_ = generate_or_exit(spec_, design_path_, UPRIGHT_TEMPLATES_DIR);
   fixedpoint::write_generated(out_dir_, generation_.files);
   report::add_fixed_point(generation_.plan, nullptr, data_);
-  data_.stages[index_ - 1].detail = fmt::format("wrote {} ({} files)", out_dir_, generation_.files.size());
+  record(Stage::generate).detail = fmt::format("wrote {} ({} files)", out_dir_, generation_.files.size());
 }
 
 void Pipeline::mil_stage() {
@@ -241,7 +250,7 @@ void Pipeline::sil_stage() {
   const double worst = comparison.worst_rad;
   if (!comparison.within) failures.push_back(fmt::format("tilt against MIL or its noise envelope ({:.4f} deg, tolerance {:.3f})", degrees_from_radians(worst),
                                               degrees_from_radians(tolerance)));
-  data_.stages[index_ - 1].detail = fmt::format("max |tilt SIL - MIL| {:.4f} deg", degrees_from_radians(worst));
+  record(Stage::verify_sil).detail = fmt::format("max |tilt SIL - MIL| {:.4f} deg", degrees_from_radians(worst));
   if (!failures.empty()) throw Exit{1, "SIL fails: " + fmt::format("{}", fmt::join(failures, "; "))};
 }
 
@@ -253,7 +262,7 @@ void Pipeline::build_stage() {
                       firmware_.eeprom_limit},
                      data_);
   avr::check_firmware_budgets(firmware_, std::cout);
-  data_.stages[index_ - 1].detail =
+  record(Stage::build).detail =
       fmt::format("flash {} B, RAM {} B, stack {} B", firmware_.sizes.flash(), firmware_.sizes.static_ram(),
                   firmware_.stack.worst_bytes);
 }
@@ -295,13 +304,13 @@ void Pipeline::pil_stage() {
   if (run.fallen) failures.push_back(fmt::format("the robot fell in {} at {:.2f} s", scenario->name, run.fallen_at_s));
   if (o.hand.hold && run.released_at_s <= 0) failures.push_back("the firmware never armed, the hand never let go");
   if (!failures.empty()) throw Exit{1, exactness + "; " + fmt::format("{}", fmt::join(failures, "; "))};
-  data_.stages[index_ - 1].detail = fmt::format("{}; {} balanced on the simulated ATmega328P", exactness, scenario->name);
+  record(Stage::verify_pil).detail = fmt::format("{}; {} balanced on the simulated ATmega328P", exactness, scenario->name);
 }
 
 void Pipeline::faults_stage() {
   if (!o_.faults) {
-    data_.stages[index_ - 1].status = "skipped";
-    data_.stages[index_ - 1].detail = "--no-faults";
+    record(Stage::fault_matrix).status = "skipped";
+    record(Stage::fault_matrix).detail = "--no-faults";
     return;
   }
   const faults::FaultContext context{spec_, firmware_.elf,
@@ -315,7 +324,7 @@ void Pipeline::faults_stage() {
     progress(fmt::format("  fault {:<26} {}  {}", r.name, r.passed() ? "pass" : "FAIL", r.summary));
   }
   report::add_faults(outcomes, data_);
-  data_.stages[index_ - 1].detail = fmt::format("{} of {} cases pass", outcomes.size() - failed, outcomes.size());
+  record(Stage::fault_matrix).detail = fmt::format("{} of {} cases pass", outcomes.size() - failed, outcomes.size());
   if (failed > 0) throw Exit{1, fmt::format("{} of {} fault cases fail (report: fault matrix)", failed, outcomes.size())};
 }
 
@@ -328,7 +337,7 @@ void Pipeline::write_report() {
     }
   }
   const std::string path = report_path();
-  if (data_.stages.back().status == "not run" && index_ == kStages.size()) data_.stages.back().status = "passed";
+  if (record(Stage::report).status == "not run" && running_ == Stage::report) record(Stage::report).status = "passed";
   try {
     report::write_report(path, data_);
   } catch (const std::runtime_error& e) {
