@@ -25,6 +25,7 @@
 #include "pil_test_support.hpp"
 #include "upright/design_file.hpp"
 #include "upright/mil.hpp"
+#include "upright/scenarios.hpp"
 
 namespace upright::test {
 namespace {
@@ -34,8 +35,7 @@ constexpr double kTurnFor_s = 2.0;
 constexpr double kTurnRate_dps = -90;  // roll stick right: clockwise
 
 const Scenario& speed_scenario(const RobotSpec& spec) {
-  for (const Scenario& s : spec.requirements.scenarios)
-    if (s.speed_step_m_s != 0) return s;
+  if (const Scenario* s = first_scenario_with(spec, {Excitation::speed_step})) return *s;
   throw std::runtime_error("the seed spec has no speed-step scenario");
 }
 
