@@ -27,6 +27,7 @@
 #include "project_paths.hpp"
 #include "upright/firmware_build.hpp"
 #include "upright/pil_board.hpp"
+#include "upright/pil_outcome.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace upright::cli {
@@ -91,20 +92,6 @@ void apply_fault(const std::string& name, double at_s, const RobotSpec& spec, Pi
   o.sensor_faults.push_back({at_s, f});
 }
 
-struct StatusReply {
-  double time_s = 0;
-  bool armed = false;
-  int fault = 0;
-};
-
-std::vector<StatusReply> statuses(const PilRun& run) {
-  std::vector<StatusReply> out;
-  for (const MspReply& r : run.msp_replies)
-    if (r.command == 101 && !r.error && r.payload.size() == 12)
-      out.push_back({r.time_s, (r.payload[6] & 1) != 0, r.payload[11]});
-  return out;
-}
-
 void write_csv(const std::string& path, const PilRun& run) {
   std::ofstream out(path);
   if (!out) throw Exit{2, "upright pil: cannot write " + path};
@@ -118,29 +105,9 @@ void write_csv(const std::string& path, const PilRun& run) {
                        s.duty[1], s.encoder_counts[0], s.encoder_counts[1], s.drivers_enabled ? 1 : 0);
 }
 
-double first_enabled_s(const PilRun& run) {
-  for (const PilSample& s : run.trajectory)
-    if (s.drivers_enabled && s.avr_time_s > 0.05) return s.avr_time_s;
-  return -1;
-}
-
-// The last instant from `from_s` on at which |tilt| was outside the band
-// (`from_s` itself when it never was): the settling time is this minus from_s.
-double last_outside_band_s(const PilRun& run, double from_s, double band_rad) {
-  double last = from_s;
-  for (const PilSample& s : run.trajectory)
-    if (s.avr_time_s >= from_s && std::fabs(s.tilt_rad) > band_rad) last = s.avr_time_s;
-  return last;
-}
-
-void run_pil_command(const PilCliOptions& c) {
-  const RobotSpec spec = load_spec(c.spec_path);
-  if (!(c.seconds > 0) || c.seconds > 600) throw Exit{2, "upright pil: --seconds must be in (0, 600]"};
-  if (std::fabs(c.initial_tilt_deg) >= 80) throw Exit{2, "upright pil: --initial-tilt-deg must be within +-80"};
-  std::cerr << fmt::format("upright pil {}: building the firmware\n", spec.name);
-  const avr::FirmwareBuild build = avr::build_firmware(
-      spec, firmware_folders(c.spec_path, spec.name, c.generated_dir, c.build_dir), UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION);
-
+// The board's options from the command's: the hand, the mount, the drive
+// script and fault, STATUS polled every 100 ms, the control step profiled.
+PilOptions pil_options(const PilCliOptions& c, const RobotSpec& spec) {
   PilOptions o;
   o.seconds = c.seconds;
   o.initial_tilt_rad = radians_from_degrees(c.initial_tilt_deg);
@@ -159,33 +126,12 @@ void run_pil_command(const PilCliOptions& c) {
   for (char& ch : ns) ch = ch == '-' ? '_' : ch;
   o.profile_functions = {ns + "::step", "upright::fw::robot_step"};
   if (stepper) o.profile_functions.push_back("__vector_11");
+  return o;
+}
 
-  std::cerr << fmt::format("upright pil {}: running {} for {:.1f} s on the {}\n", spec.name, build.elf, c.seconds,
-                           c.stand ? "stand" : "floor");
-  PilBoard board(spec, build.elf, o);
-  for (double t = 1; !board.stopped(); t += 1) {
-    board.run_until(std::min(t, c.seconds));
-    const PilSample& s = board.record().trajectory.back();
-    std::cerr << fmt::format("  t {:5.2f} s  tilt {:6.2f} deg  drivers {}\n", s.avr_time_s, degrees_from_radians(s.tilt_rad),
-                             s.drivers_enabled ? "on" : "off");
-    if (t >= c.seconds) break;
-  }
-  const PilRun run = board.finish();
-  if (!c.csv_path.empty()) write_csv(c.csv_path, run);
-
-  const std::vector<StatusReply> status = statuses(run);
-  const StatusReply last = status.empty() ? StatusReply{} : status.back();
-  const double armed_at = first_enabled_s(run);
-  // Settling counts from the instant the robot is on its own.
-  const double free_from = run.released_at_s > 0 ? run.released_at_s : armed_at;
-  double final_abs_tilt_deg = 0;
-  const double settled_from = free_from + spec.requirements.settling_time_s;
-  bool settled = armed_at > 0 && settled_from < run.simulated_s;
-  for (const PilSample& s : run.trajectory)
-    if (s.avr_time_s >= settled_from) {
-      final_abs_tilt_deg = std::max(final_abs_tilt_deg, degrees_from_radians(std::fabs(s.tilt_rad)));
-      if (std::fabs(s.tilt_rad) > spec.requirements.settling_band_rad) settled = false;
-    }
+void print_outcome(const PilRun& run, const faults::PilOutcome& outcome, const RobotSpec& spec) {
+  const double armed_at = outcome.armed_at_s;
+  const faults::Status& last = outcome.last_status;
   std::cout << fmt::format("upright pil {}: {:.2f} s simulated in {:.2f} s ({:.2f}x real time), stop: {}\n", spec.name,
                            run.simulated_s, run.wall_s, run.speed_ratio, run.stop_reason);
   std::cout << fmt::format("  armed at {}  released {}  last STATUS: armed {} fault {}  fell {}\n",
@@ -204,22 +150,51 @@ void run_pil_command(const PilCliOptions& c) {
                              100.0 * run.profiles[1].max_cycles / period);
   if (armed_at > 0 && !run.fallen) {
     const double band = spec.requirements.settling_band_rad;
-    const double last_out = last_outside_band_s(run, free_from, band);
+    const double last_out = outcome.last_outside_band_s;
     std::cout << fmt::format("  settling (|tilt| within {:.2f} deg from then on): {}  (required within {:.1f} s)\n",
                              degrees_from_radians(band),
-                             last_out < run.simulated_s - 1e-3 ? fmt::format("{:.3f} s after release", last_out - free_from)
-                                                               : std::string("not settled by the end"),
+                             last_out < run.simulated_s - 1e-3
+                                 ? fmt::format("{:.3f} s after release", last_out - outcome.free_from_s)
+                                 : std::string("not settled by the end"),
                              spec.requirements.settling_time_s);
   }
-  if (armed_at > 0 && settled_from < run.simulated_s)
+  if (outcome.settles_within_run)
     std::cout << fmt::format("  |tilt| after {:.1f} s on its own: at most {:.2f} deg (band {:.2f})\n",
-                             spec.requirements.settling_time_s, final_abs_tilt_deg,
+                             spec.requirements.settling_time_s, degrees_from_radians(outcome.final_abs_tilt_rad),
                              degrees_from_radians(spec.requirements.settling_band_rad));
+}
+
+void run_pil_command(const PilCliOptions& c) {
+  const RobotSpec spec = load_spec(c.spec_path);
+  if (!(c.seconds > 0) || c.seconds > 600) throw Exit{2, "upright pil: --seconds must be in (0, 600]"};
+  if (std::fabs(c.initial_tilt_deg) >= 80) throw Exit{2, "upright pil: --initial-tilt-deg must be within +-80"};
+  std::cerr << fmt::format("upright pil {}: building the firmware\n", spec.name);
+  const avr::FirmwareBuild build = avr::build_firmware(
+      spec, firmware_folders(c.spec_path, spec.name, c.generated_dir, c.build_dir), UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION);
+
+  const PilOptions o = pil_options(c, spec);
+
+  std::cerr << fmt::format("upright pil {}: running {} for {:.1f} s on the {}\n", spec.name, build.elf, c.seconds,
+                           c.stand ? "stand" : "floor");
+  PilBoard board(spec, build.elf, o);
+  for (double t = 1; !board.stopped(); t += 1) {
+    board.run_until(std::min(t, c.seconds));
+    const PilSample& s = board.record().trajectory.back();
+    std::cerr << fmt::format("  t {:5.2f} s  tilt {:6.2f} deg  drivers {}\n", s.avr_time_s, degrees_from_radians(s.tilt_rad),
+                             s.drivers_enabled ? "on" : "off");
+    if (t >= c.seconds) break;
+  }
+  const PilRun run = board.finish();
+  if (!c.csv_path.empty()) write_csv(c.csv_path, run);
+
+  const faults::PilOutcome outcome = faults::pil_outcome(run, spec);
+  print_outcome(run, outcome, spec);
   if (run.stop_reason != "time") throw Exit{1, "upright pil: the AVR stopped: " + run.stop_reason};
   if (run.fallen) throw Exit{1, "upright pil: the robot fell"};
   if (c.fault.empty()) {
-    if (armed_at < 0) throw Exit{1, fmt::format("upright pil: the firmware never armed (fault {})", last.fault)};
-    if (!c.stand && !settled && settled_from < run.simulated_s)
+    if (outcome.armed_at_s < 0)
+      throw Exit{1, fmt::format("upright pil: the firmware never armed (fault {})", outcome.last_status.fault)};
+    if (!c.stand && !outcome.settled && outcome.settled_from_s < run.simulated_s)
       throw Exit{1, "upright pil: the tilt is not within the settling band by the settling time"};
   }
 }
