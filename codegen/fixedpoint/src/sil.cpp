@@ -157,11 +157,8 @@ struct Tracker {
   }
 };
 
-}  // namespace
-
-SilOpenLoopReport run_sil_open_loop(const FixedPointPlan& plan, const ControllerDesign& design,
-                                    GeneratedController& generated, const std::vector<SilRun>& runs) {
-  SilOpenLoopReport report;
+// The signals compared, each with its proved bound.
+std::vector<Tracker> compared_signals(const FixedPointPlan& plan) {
   std::vector<std::string> names{"tilt", "tilt_rate", "tilt_setpoint"};
   if (plan.dc_motor) {
     for (const char* n : {"wheel_speed_left", "wheel_speed_right", "duty_left", "duty_right"}) names.push_back(n);
@@ -173,6 +170,41 @@ SilOpenLoopReport run_sil_open_loop(const FixedPointPlan& plan, const Controller
     const Signal& s = plan.signal(n);
     trackers.push_back({{n, s.si_unit, 0, s.error, 0}});
   }
+  return trackers;
+}
+
+// The state a step of the synced reference starts from: the integrators
+// from the generated code, the filters free-running.
+ControllerState common_state(const FixedPointPlan& plan, const GeneratedController& generated,
+                             const ReferenceController& free_running) {
+  ControllerState common = to_si(plan, generated.state());
+  const ControllerState& f = free_running.state();
+  common.tilt_rad = f.tilt_rad;
+  common.tilt_rate_rad_s = f.tilt_rate_rad_s;
+  common.left.wheel_speed_rad_s = f.left.wheel_speed_rad_s;
+  common.right.wheel_speed_rad_s = f.right.wheel_speed_rad_s;
+  return common;
+}
+
+// Where the two may have decided arming differently, the free-running
+// reference takes the generated decision and restarts its encoder filters
+// from the generated values (an error of zero). Its armed flag must follow
+// too: left behind, it would skip (or repeat) the filter reset of a later,
+// clear-cut disarm, and the filters would part for good.
+void follow_generated_decision(ReferenceController& free_running, const ControllerState& generated) {
+  ControllerState f = free_running.state();
+  f.armed = generated.armed;
+  f.left.wheel_speed_rad_s = generated.left.wheel_speed_rad_s;
+  f.right.wheel_speed_rad_s = generated.right.wheel_speed_rad_s;
+  free_running.set_state(f);
+}
+
+}  // namespace
+
+SilOpenLoopReport run_sil_open_loop(const FixedPointPlan& plan, const ControllerDesign& design,
+                                    GeneratedController& generated, const std::vector<SilRun>& runs) {
+  SilOpenLoopReport report;
+  std::vector<Tracker> trackers = compared_signals(plan);
   auto track = [&](const std::string& n, double g, double r) {
     for (auto& t : trackers)
       if (t.c.signal == n) t.add(g, r);
@@ -186,14 +218,7 @@ SilOpenLoopReport run_sil_open_loop(const FixedPointPlan& plan, const Controller
     free_running.reset(run.gyro_bias_q8 / 256.0);
     synced.reset(run.gyro_bias_q8 / 256.0);
     for (const ControllerInputs& in : run.steps) {
-      // The common state: integrators from the generated code, filters free.
-      ControllerState common = to_si(plan, generated.state());
-      const ControllerState& f = free_running.state();
-      common.tilt_rad = f.tilt_rad;
-      common.tilt_rate_rad_s = f.tilt_rate_rad_s;
-      common.left.wheel_speed_rad_s = f.left.wheel_speed_rad_s;
-      common.right.wheel_speed_rad_s = f.right.wheel_speed_rad_s;
-      synced.set_state(common);
+      synced.set_state(common_state(plan, generated, free_running));
       const ControllerOutputs ref = synced.step(in);
       free_running.step(in);
       const ControllerOutputs gen = to_si(plan, generated.step(in));
@@ -208,16 +233,7 @@ SilOpenLoopReport run_sil_open_loop(const FixedPointPlan& plan, const Controller
       const double a = std::fabs(ref.tilt_rad);
       if (std::fabs(a - design.fall_cutoff_rad) <= guard || std::fabs(a - design.rearm_tilt_rad) <= guard) {
         ++report.ambiguous_decisions;
-        // The two may have decided differently; the free-running reference
-        // takes the generated decision and restarts its encoder filters from
-        // the generated values (an error of zero). Its armed flag must follow
-        // too: left behind, it would skip (or repeat) the filter reset of a
-        // later, clear-cut disarm, and the filters would part for good.
-        ControllerState f2 = free_running.state();
-        f2.armed = gs.armed;
-        f2.left.wheel_speed_rad_s = gs.left.wheel_speed_rad_s;
-        f2.right.wheel_speed_rad_s = gs.right.wheel_speed_rad_s;
-        free_running.set_state(f2);
+        follow_generated_decision(free_running, gs);
         continue;
       }
       if (gen.motors_enabled != ref.motors_enabled || free_running.state().armed != gs.armed) {
