@@ -1,13 +1,14 @@
 // The cascade, described once: its blocks, what each computes, its limits,
-// and the order in which a step runs them. Every floating-point form of the
-// controller is this code:
+// and the order in which a step runs them. These forms step it:
 //   - the reference controller (double; upright/reference_controller.hpp),
 //     which adds the arming, the link commands and the steering split;
-//   - the tuner's scenario simulation (double, Limits::applied) and its
-//     linear model (double, Limits::ignored: the matrix by superposition),
-//     codegen/tuner/src/loop_model.cpp.
+//   - the tuner's scenario simulation (double, Limits::applied),
+//     codegen/tuner/src/loop_model.cpp;
+//   - the float benchmark (bench/pil/float_controller.cpp).
+// Limits::ignored is the linear model's view of the blocks; the tuner's
+// linear_step still rounds its integral increments its own way (see there).
 // Free of the standard library and of C++17, so that avr-g++ compiles it
-// as well (bench/pil/float_controller.cpp).
+// as well.
 #pragma once
 
 namespace upright {
