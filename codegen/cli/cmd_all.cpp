@@ -179,18 +179,18 @@ void Pipeline::tune_stage() {
   } else {
     TuneOptions options;
     options.progress = &std::cerr;
-    const TuneResult result = tune(spec_, options);
-    print_tune_result(spec_, result);
+    const TuneResult result = checked_tune(spec_, options, PlantCheckLevel::sil);
     if (!result.feasible) {
       data_.achievable = find_achievable_values(spec_, spec_text_, result, fs::path(out_dir_).parent_path(),
-                                                achievable_options(&std::cerr));
+                                                achievable_options(&std::cerr, PlantCheckLevel::sil));
       std::cout << data_.achievable;
       throw Exit{1, fmt::format("the requirements cannot all be met; binding constraint: {}", result.binding)};
     }
     design_path_ = write_tuned_design(spec_, result, fs::path(out_dir_).parent_path(), UPRIGHT_VERSION);
     gains_ = result.gains;
     tune_metrics_ = result.metrics;
-    record(Stage::tune).detail = "wrote " + design_path_;
+    record(Stage::tune).detail =
+        "wrote " + design_path_ + (result.plant ? "; plant check: " + plant_check_text(*result.plant) : "");
   }
   data_.design_path = design_path_;
   design_ = make_controller_design(spec_, gains_);

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "pipeline.hpp"
 #include "project_paths.hpp"
+#include "upright/plant_measurement.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/tune_outputs.hpp"
 #include "upright/verify.hpp"
@@ -34,12 +35,43 @@ void print_tune_result(const RobotSpec& spec, const TuneResult& r) {
   fmt::print("  max spectral radius over corners {:.5f}; noise RMS step rate {:.1f}\n", m.max_spectral_radius,
              m.noise_rms_step_rate_hz);
   fmt::print("  {} Ipopt iterations in {:.2f} s\n", m.iterations, m.tuning_time_s);
+  const TuneTargets& t = r.targets;
+  if (t.settling_fraction != 1 || t.overshoot_fraction != 1 || t.torque_fraction != 1 || t.wheel_speed_fraction != 1)
+    fmt::print("  tuned to tighter targets than the spec's: settling {:.0f}%, overshoot {:.0f}%, torque {:.0f}%, "
+               "wheel rate {:.0f}%\n",
+               100 * t.settling_fraction, 100 * t.overshoot_fraction, 100 * t.torque_fraction,
+               100 * t.wheel_speed_fraction);
+  if (r.plant) fmt::print("plant check: {}\n", plant_check_text(*r.plant));
 }
 
-AchievableOptions achievable_options(std::ostream* progress) {
+std::string plant_check_text(const PlantMeasurement& m) {
+  if (!m.passed) return "missed: " + m.failure;
+  return m.level == PlantLevel::sil ? "MIL and SIL meet every requirement at every corner"
+                                    : "MIL meets every requirement at every corner";
+}
+
+namespace {
+
+PlantCheck plant_check_at(PlantCheckLevel level, std::ostream* progress) {
+  if (level == PlantCheckLevel::none) return {};
+  verify::Progress lines;
+  if (progress) lines = [progress](const std::string& line) { *progress << "plant check: " << line << '\n'; };
+  return verify::plant_check(level == PlantCheckLevel::mil ? verify::PlantLevels::mil : verify::PlantLevels::mil_and_sil,
+                             {UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION}, lines);
+}
+
+}  // namespace
+
+TuneResult checked_tune(const RobotSpec& spec, const TuneOptions& options, PlantCheckLevel level) {
+  const TuneResult r = tune_on_plant(spec, options, plant_check_at(level, options.progress));
+  print_tune_result(spec, r);
+  return r;
+}
+
+AchievableOptions achievable_options(std::ostream* progress, PlantCheckLevel level) {
   AchievableOptions o;
   o.progress = progress;
-  o.check_on_plant = verify::mil_measurement;
+  o.check_on_plant = plant_check_at(level, progress);
   return o;
 }
 
@@ -50,6 +82,7 @@ void add_tune_command(CLI::App& app) {
     std::string generated;  // default: the project's generated/ (project_paths)
     bool quiet = false;
     bool achievable = true;
+    PlantCheckLevel plant_check = PlantCheckLevel::sil;
     TuneOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -58,6 +91,10 @@ void add_tune_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", args->quiet, "no progress lines");
   cmd->add_flag("!--no-achievable", args->achievable,
                 "after a failed tune, skip the analysis of what can be met (it tunes the spec a few dozen times)");
+  cmd->add_option("--plant-check", args->plant_check,
+                  "before the design is written: sil (MIL at every corner, then the generated code in the loop "
+                  "against the requirements and MIL's tilt; default), mil, or none (the linear model alone)")
+      ->transform(CLI::CheckedTransformer(plant_check_levels(), CLI::ignore_case));
   cmd->add_option("--starts", args->options.starts, "starting points for Ipopt (default 4)")->check(CLI::Range(1, 20));
   cmd->add_option("--max-iterations", args->options.max_iterations,
                   "Ipopt iterations in all: a 10-iteration screen per start, then the best start goes on up to "
@@ -68,14 +105,13 @@ void add_tune_command(CLI::App& app) {
     const RobotSpec spec = parse_spec(spec_text, args->spec);
     TuneOptions options = args->options;
     options.progress = args->quiet ? nullptr : &std::cerr;
-    const TuneResult result = tune(spec, options);
-    print_tune_result(spec, result);
+    const TuneResult result = checked_tune(spec, options, args->plant_check);
     const std::string generated_root =
         args->generated.empty() ? project_paths(args->spec).generated_root().string() : args->generated;
     if (!result.feasible) {
       if (args->achievable)
         std::cout << find_achievable_values(spec, spec_text, result, generated_root,
-                                            achievable_options(options.progress));
+                                            achievable_options(options.progress, args->plant_check));
       throw Exit{1, fmt::format("upright tune: the requirements of {} cannot all be met; binding constraint: {}",
                                 args->spec, result.binding)};
     }

@@ -1,6 +1,7 @@
 // Pieces of the sub-commands that `upright all` calls as stages.
 #pragma once
 
+#include <map>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -16,10 +17,21 @@ namespace upright::cli {
 
 // cmd_tune.cpp: the gains and linear-model metrics as `upright tune` prints them.
 void print_tune_result(const RobotSpec& spec, const TuneResult& result);
+std::string plant_check_text(const PlantMeasurement& measured);
+
+// How far a tuned design is checked before it is written (upright/plant_check.hpp).
+enum class PlantCheckLevel { none, mil, sil };
+inline std::map<std::string, PlantCheckLevel> plant_check_levels() {
+  return {{"none", PlantCheckLevel::none}, {"mil", PlantCheckLevel::mil}, {"sil", PlantCheckLevel::sil}};
+}
+
+// cmd_tune.cpp: the tune `upright tune` and `upright all` run (tune_on_plant
+// with the plant check at `level`), printed.
+TuneResult checked_tune(const RobotSpec& spec, const TuneOptions& options, PlantCheckLevel level);
 
 // cmd_tune.cpp: the achievable-values analysis as `upright tune` runs it
-// after a failed tune (each relaxed copy checked by MIL too).
-AchievableOptions achievable_options(std::ostream* progress);
+// after a failed tune (each relaxed copy checked on the plant at `level`).
+AchievableOptions achievable_options(std::ostream* progress, PlantCheckLevel level);
 
 // cmd_generate.cpp: fixedpoint::generate_from_design, its failures as
 // `upright generate` ends with them (1: the design does not fit fixed point,

@@ -268,7 +268,7 @@ TEST_F(MutationCampaign, EveryCommandExitsZeroOneOrTwoAndNamesTheLineOfBadInput)
       heavy.push_back(job("simulate", accepted[i], {"--seconds", "0.5", "--push-at-s", "0.1", "--initial-tilt-deg", "5"}, 60));
     if (i % std::max<size_t>(1, accepted.size() / kTuneCount) == 0)
       heavy.push_back(job("tune", accepted[i],
-                          {"--starts", "1", "--max-iterations", "2", "--no-achievable", "-q", "--generated",
+                          {"--starts", "1", "--max-iterations", "2", "--no-achievable", "--plant-check", "mil", "-q", "--generated",
                            (folder_ / "generated").string()},
                           120));
   }

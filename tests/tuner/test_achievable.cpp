@@ -59,7 +59,7 @@ TEST(Achievable, ACopyThePlantMissesIsRelaxedToWhatThePlantMeasured) {
   o.what_ifs = false;
   constexpr double kPlantSettles_s = 2.5;
   std::vector<double> asked_s;
-  o.check_on_plant = [&asked_s](const RobotSpec& copy, const CascadeGains&) {
+  o.check_on_plant = [&asked_s](const RobotSpec& copy, const TuneResult&) {
     asked_s.push_back(copy.requirements.settling_time_s);
     PlantMeasurement m;
     m.worst_settling_s = kPlantSettles_s;

@@ -113,6 +113,20 @@ GeneratedLibrary GeneratedLibrary::load(const fs::path& generated_dir, const std
   return GeneratedLibrary(reinterpret_cast<Factory>(symbol), std::move(build));
 }
 
+GeneratedLibrary GeneratedLibrary::load(const std::vector<GeneratedFile>& files, const std::string& robot) {
+  const fs::path scratch = fs::path(UPRIGHT_SIL_CACHE_DIR) / fmt::format("scratch-{}-{}", robot, getpid());
+  fs::remove_all(scratch);
+  write_generated(scratch.string(), files);
+  struct RemoveOnExit {
+    fs::path dir;
+    ~RemoveOnExit() {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+  } remove{scratch};
+  return load(scratch, robot);
+}
+
 std::unique_ptr<GeneratedController> GeneratedLibrary::make() const {
   return std::unique_ptr<GeneratedController>(factory_());
 }

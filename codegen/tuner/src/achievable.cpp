@@ -177,7 +177,7 @@ class Analysis {
                                       const TuneResult& tuned) const;
   std::vector<SpecValueEdit> followed(const std::vector<SpecValueEdit>& edits, const RobotSpec& copy,
                                       const PlantMeasurement& measured) const;
-  bool accepted_on_plant(const RobotSpec& copy, const TuneResult& tuned, PlantMeasurement& measured) const;
+  TuneResult tune_copy(const RobotSpec& copy) const;
   std::optional<double> tightest(const RobotSpec& base, const std::vector<const MetricRequirement*>& loosened,
                                  std::string* binding);
   std::vector<ScenarioSize> involved_sizes() const;
@@ -488,13 +488,12 @@ std::vector<SpecValueEdit> Analysis::followed(const std::vector<SpecValueEdit>& 
   return relaxed ? with_scenarios_long_enough(out, spec_) : std::vector<SpecValueEdit>{};
 }
 
-bool Analysis::accepted_on_plant(const RobotSpec& copy, const TuneResult& tuned, PlantMeasurement& measured) const {
-  if (!options_.check_on_plant) return true;
-  progress("checking the copy's design on the nonlinear plant");
-  measured = options_.check_on_plant(copy, tuned.gains);
-  progress(measured.passed ? "the plant meets every requirement of the copy"
-                           : "the plant misses requirements of the copy: " + measured.failure);
-  return measured.passed;
+// A copy tuned as `upright tune` tunes it: checked on the plant (and tuned
+// again where the plant misses) when the options say how.
+TuneResult Analysis::tune_copy(const RobotSpec& copy) const {
+  if (!options_.check_on_plant) return tune(copy);
+  progress("tuning the copy and checking its design on the plant");
+  return tune_on_plant(copy, {}, options_.check_on_plant);
 }
 
 // The cheapest single relaxation the searches found, else the joint one,
@@ -509,6 +508,8 @@ void Analysis::propose_copy(Achievable& a) {
   std::stable_sort(order.begin(), order.end(),
                    [this](size_t x, size_t y) { return relative_changes_[x] < relative_changes_[y]; });
   std::vector<std::vector<SpecValueEdit>> candidates;
+  // A tune the linear model met and the plant missed: first what the plant measured.
+  if (failed_.plant && !failed_.plant->passed) candidates.push_back(followed({}, spec_, *failed_.plant));
   for (size_t i : order) candidates.push_back(with_scenarios_long_enough({relaxation(a.requirements[i])}, spec_));
   // The joint relaxation costs several tunes: it joins the candidates only
   // once every earlier one has been tried.
@@ -533,16 +534,16 @@ void Analysis::propose_copy(Achievable& a) {
       continue;
     }
     for (const SpecValueEdit& e : candidates[k]) progress(fmt::format("tuning the copy with {} = {}", e.key_path, e.new_value));
-    const TuneResult tuned = tune(copy);
+    const TuneResult tuned = tune_copy(copy);
     ++tunes;
     a.edits = candidates[k];
     a.spec_text = text;
-    PlantMeasurement measured;
-    a.copy_feasible = tuned.feasible && accepted_on_plant(copy, tuned, measured);
+    a.copy_feasible = tuned.feasible;
     if (a.copy_feasible) return;
-    if (!tuned.feasible) progress("the copy's tune still fails: " + tuned.binding);
+    progress("the copy's tune still fails: " + tuned.binding);
+    const bool plant_missed = tuned.plant && !tuned.plant->passed;
     std::vector<SpecValueEdit> next =
-        tuned.feasible ? followed(candidates[k], copy, measured) : followed(candidates[k], copy, tuned);
+        plant_missed ? followed(candidates[k], copy, *tuned.plant) : followed(candidates[k], copy, tuned);
     if (!next.empty()) candidates.push_back(std::move(next));
   }
 }

@@ -9,8 +9,7 @@
 
 namespace upright {
 
-std::string write_tuned_design(const RobotSpec& spec, const TuneResult& result,
-                               const std::filesystem::path& generated_root, const std::string& tool_version) {
+DesignFile tuned_design_file(const RobotSpec& spec, const TuneResult& result, const std::string& tool_version) {
   DesignFile design;
   design.tool_version = tool_version;
   design.robot = spec.name;
@@ -18,8 +17,13 @@ std::string write_tuned_design(const RobotSpec& spec, const TuneResult& result,
   design.spec_sha256 = spec.source_sha256;
   design.gains = result.gains;
   design.metrics = result.metrics;
-  const std::string path = (generated_root / spec.name / "design.yaml").string();
-  write_design_file(path, design);
+  return design;
+}
+
+std::string write_tuned_design(const RobotSpec& spec, const TuneResult& result,
+                               const std::filesystem::path& generated_root, const std::string& tool_version) {
+  const std::string path = (generated_root / spec.name / kDesignFileName).string();
+  write_design_file(path, tuned_design_file(spec, result, tool_version));
   return path;
 }
 
@@ -32,7 +36,7 @@ std::string find_achievable_values(const RobotSpec& spec, const std::string& spe
   const std::string path = (generated_root / spec.name / "achievable.yaml").string();
   std::string header = fmt::format("# upright tune {}: the requirements cannot all be met; this copy relaxes\n"
                                    "# them to what the tuner reaches ({}).\n#\n",
-                                   spec_path, a.copy_feasible ? "its tune and MIL meet every requirement" : "it still fails");
+                                   spec_path, a.copy_feasible ? "its tune and the plant check meet every requirement" : "it still fails");
   std::istringstream lines(a.table());
   for (std::string line; std::getline(lines, line);) header += "# " + line + "\n";
   write_file_atomically(path, header + "\n" + a.spec_text);

@@ -393,7 +393,7 @@ double design_violation(const DesignEvaluation& e) { return max_violation(e); }
 
 TuneResult tune(const RobotSpec& spec, const TuneOptions& options) {
   const auto started = std::chrono::steady_clock::now();
-  const TuningProblem problem(spec);
+  const TuningProblem problem(spec, options.targets);
   const std::vector<CascadeGains> starts = starting_points(problem, options.starts);
   if (options.progress)
     fmt::print(*options.progress, "  random search: {} trials, {} starts in {:.1f} s\n", random_trials(spec), starts.size(),
@@ -441,6 +441,7 @@ TuneResult tune(const RobotSpec& spec, const TuneOptions& options) {
     best.feasible = e.finite && violation <= kFeasibilityTolerance;
     best.binding = worst ? worst->name + ": " + worst->detail : "";
   }
+  best.targets = options.targets;
   best.metrics.iterations = total_iterations;
   best.metrics.tuning_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

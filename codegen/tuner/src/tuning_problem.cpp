@@ -61,7 +61,7 @@ constexpr double kSettlingWeight = 10.0;
 
 bool settles_by_objective(const RobotSpec& spec) { return spec.actuator.type == ActuatorType::stepper; }
 
-TuningProblem::TuningProblem(const RobotSpec& spec) : spec_(spec) {
+TuningProblem::TuningProblem(const RobotSpec& spec, const TuneTargets& targets) : spec_(spec), targets_(targets) {
   for (const Corner& c : robustness_corners(spec)) plants_.push_back(make_loop_plant(c.spec, c.name));
 }
 
@@ -127,10 +127,11 @@ std::vector<CornerRun> run_corners(const std::vector<LoopPlant>& plants, const C
 // One corner's spectral radius and scenarios: its constraints, its share of
 // the objective, the peaks; at the nominal corner the reported metrics and
 // the soft exit times.
-void add_corner(DesignEvaluation& e, const RobotSpec& spec, const ControllerDesign& design, const LoopPlant& plant,
-                const CornerRun& run, double corner_weight, bool nominal, Peaks& peaks,
+void add_corner(DesignEvaluation& e, const RobotSpec& spec, const TuneTargets& targets, const ControllerDesign& design,
+                const LoopPlant& plant, const CornerRun& run, double corner_weight, bool nominal, Peaks& peaks,
                 std::vector<double>& nominal_exits) {
   const auto& req = spec.requirements;
+  const double settling_target_s = targets.settling_fraction * req.settling_time_s;
   const double rho = run.spectral_radius;
   e.metrics.max_spectral_radius = std::max(e.metrics.max_spectral_radius, rho);
   add_value(e, e.constraints, fmt::format("spectral_radius[{}]", plant.corner), (rho - req.max_spectral_radius) * 100,
@@ -141,8 +142,8 @@ void add_corner(DesignEvaluation& e, const RobotSpec& spec, const ControllerDesi
     if (!sc.starts_balanced()) m = worse_of(m, run.results[next_case++]);
     const double excess = m.late_excess;
     const std::string where = fmt::format("{} @ {}", sc.name, plant.corner);
-    add_value(e, e.result_checks, fmt::format("settling[{}]", where), m.settling_time_s - req.settling_time_s,
-              fmt::format("settles in {:.3f} s, required {:.3f} s", m.settling_time_s, req.settling_time_s));
+    add_value(e, e.result_checks, fmt::format("settling[{}]", where), m.settling_time_s - settling_target_s,
+              fmt::format("settles in {:.3f} s, required {:.3f} s", m.settling_time_s, settling_target_s));
     if (m.settling_time_s > e.metrics.worst_settling_time_s) {
       e.metrics.worst_settling_time_s = m.settling_time_s;
       e.metrics.worst_corner = where;
@@ -165,9 +166,12 @@ void add_corner(DesignEvaluation& e, const RobotSpec& spec, const ControllerDesi
 
 // The peaks against the actuator's and the set-point's limits, with headroom:
 // the linear model has no saturation, the real loop does.
-void add_limits(DesignEvaluation& e, const RobotSpec& spec, const ControllerDesign& design, const Peaks& p) {
+void add_limits(DesignEvaluation& e, const RobotSpec& spec, const TuneTargets& targets, const ControllerDesign& design,
+                const Peaks& p) {
   const auto& req = spec.requirements;
-  add_value(e, e.constraints, "wheel_speed", p.wheel.value / (kHeadroom * design.max_wheel_speed_rad_s) - 1,
+  const double wheel_speed_limit = targets.wheel_speed_fraction * kHeadroom * design.max_wheel_speed_rad_s;
+  const double overshoot_limit = targets.overshoot_fraction * kHeadroom * std::max(1e-9, req.max_overshoot_fraction);
+  add_value(e, e.constraints, "wheel_speed", p.wheel.value / wheel_speed_limit - 1,
             fmt::format("peak wheel speed {:.1f} rad/s at {}, limit 90% of {:.1f}", p.wheel.value, p.wheel.at,
                         design.max_wheel_speed_rad_s));
   add_value(e, e.constraints, "wheel_accel", p.accel.value / design.max_wheel_accel_rad_s2 - 1,
@@ -176,11 +180,11 @@ void add_limits(DesignEvaluation& e, const RobotSpec& spec, const ControllerDesi
   add_value(e, e.constraints, "tilt_setpoint", p.setpoint.value / design.tilt_setpoint_limit_rad - 1,
             fmt::format("peak tilt set-point {:.2f} deg at {}, limit {:.2f}", degrees_from_radians(p.setpoint.value),
                         p.setpoint.at, degrees_from_radians(design.tilt_setpoint_limit_rad)));
-  add_value(e, e.constraints, "overshoot", p.overshoot.value / (kHeadroom * std::max(1e-9, req.max_overshoot_fraction)) - 1,
+  add_value(e, e.constraints, "overshoot", p.overshoot.value / overshoot_limit - 1,
             fmt::format("overshoot {:.0f}% at {}, allowed {:.0f}% ({:.0f}% of the spec's {:.0f}%)",
-                        100 * p.overshoot.value, p.overshoot.at, 100 * kHeadroom * req.max_overshoot_fraction,
-                        100 * kHeadroom, 100 * req.max_overshoot_fraction));
-  const double torque_limit = settles_by_objective(spec) ? kDesignTorqueFraction : 1.0;
+                        100 * p.overshoot.value, p.overshoot.at, 100 * overshoot_limit,
+                        100 * targets.overshoot_fraction * kHeadroom, 100 * req.max_overshoot_fraction));
+  const double torque_limit = targets.torque_fraction * (settles_by_objective(spec) ? kDesignTorqueFraction : 1.0);
   add_value(e, e.constraints, "torque", p.torque.value / torque_limit - 1,
             fmt::format("peak torque {:.0f}% of what the motor gives at that speed, at {}; limit {:.0f}%",
                         100 * p.torque.value, p.torque.at, 100 * torque_limit));
@@ -228,10 +232,10 @@ DesignEvaluation TuningProblem::evaluate(const CascadeGains& gains) const {
   for (size_t i = 0; i < plants_.size(); ++i) {
     const bool nominal = i == 0;
     const double weight = nominal ? 1.0 : 0.5 / (plants_.size() - 1);
-    add_corner(e, spec_, design, plants_[i], runs[i], weight, nominal, peaks, nominal_exits);
+    add_corner(e, spec_, targets_, design, plants_[i], runs[i], weight, nominal, peaks, nominal_exits);
   }
   if (settles_by_objective(spec_)) e.objective += kSettlingWeight * soft_exit_max_s(nominal_exits);
-  add_limits(e, spec_, design, peaks);
+  add_limits(e, spec_, targets_, design, peaks);
   const ClosedLoop nominal(plants_.front(), design);
   add_margins(e, spec_, nominal);
   add_noise(e, spec_, design, nominal);

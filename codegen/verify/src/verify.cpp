@@ -86,19 +86,6 @@ std::vector<VerifiedRun> run_scenarios(const RobotSpec& spec, const ControllerFa
   return out;
 }
 
-PlantMeasurement mil_measurement(const RobotSpec& spec, const CascadeGains& gains) {
-  const std::vector<VerifiedRun> runs = run_scenarios(spec, reference_controller_factory(make_controller_design(spec, gains)));
-  PlantMeasurement m;
-  m.passed = all_passed(runs);
-  for (const VerifiedRun& v : runs) {
-    m.worst_settling_s = std::max(m.worst_settling_s, v.run.metrics.settling_time_s);
-    m.worst_overshoot_fraction = std::max(m.worst_overshoot_fraction, v.run.metrics.overshoot_fraction);
-    for (const RequirementCheck& c : v.checks)
-      if (!c.passed) m.failure += fmt::format("{}{} @ {}: {}", m.failure.empty() ? "" : "; ", v.run.scenario, v.run.corner, c.text);
-  }
-  return m;
-}
-
 std::string requirements_table(const std::vector<VerifiedRun>& runs, const RobotSpec& spec, const std::string& level) {
   const auto& req = spec.requirements;
   const bool stepper = spec.actuator.type == ActuatorType::stepper;

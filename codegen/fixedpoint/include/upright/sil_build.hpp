@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "upright/generate.hpp"
 #include "upright/sil.hpp"
 
 namespace upright::fixedpoint {
@@ -32,6 +33,11 @@ class GeneratedLibrary {
   // Compiles generated_dir's controller of `robot` (or finds it in the cache)
   // and loads it. Throws SilBuildError.
   static GeneratedLibrary load(const std::filesystem::path& generated_dir, const std::string& robot);
+  // The same for a generation held in memory: its files are written to a
+  // scratch folder in the cache (the key does not depend on the folder, so
+  // the same files in generated/<robot>/ later find this object), compiled,
+  // loaded, and the folder removed.
+  static GeneratedLibrary load(const std::vector<GeneratedFile>& files, const std::string& robot);
 
   // A fresh controller of the loaded code, at reset.
   std::unique_ptr<GeneratedController> make() const;

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "upright/plant_check.hpp"
 #include "upright/spec_edit.hpp"
 #include "upright/tuner.hpp"
 
@@ -42,24 +43,12 @@ struct Achievable {
   std::string table() const;         // requirements and what-ifs as text
 };
 
-// What the nonlinear plant measures of a copy's tuned design at every
-// robustness corner (MIL: verify::mil_measurement): whether every run meets
-// the copy's requirements, and the worst settling time and overshoot, the
-// requirements a further relaxation can follow. The linear model the tuner
-// works on is optimistic for the lightly damped designs a heavily relaxed
-// copy admits (a copy that tuned at 5.7 s settled in 6.05 s in MIL).
-struct PlantMeasurement {
-  bool passed = false;
-  double worst_settling_s = 0;
-  double worst_overshoot_fraction = 0;
-  std::string failure;  // the failed checks, when not passed
-};
-using PlantCheck = std::function<PlantMeasurement(const RobotSpec& copy, const CascadeGains& gains)>;
-
 struct AchievableOptions {
   std::ostream* progress = nullptr;
   bool what_ifs = true;
-  PlantCheck check_on_plant;  // empty: a copy is checked by its tune alone
+  // A copy's tuned design on the plant (plant_check.hpp); empty: a copy is
+  // checked by its tune alone.
+  PlantCheck check_on_plant;
 };
 
 // `failed` is the result of tune(spec); `spec_text` the spec file's text.

@@ -7,12 +7,18 @@
 #include <string>
 
 #include "upright/achievable.hpp"
+#include "upright/design_file.hpp"
 #include "upright/spec.hpp"
 #include "upright/tuner.hpp"
 
 namespace upright {
 
-// Writes design.yaml; returns its path.
+inline constexpr const char* kDesignFileName = "design.yaml";
+
+// The design file of a tune's result.
+DesignFile tuned_design_file(const RobotSpec& spec, const TuneResult& result, const std::string& tool_version);
+
+// Writes <generated_root>/<robot>/design.yaml; returns its path.
 std::string write_tuned_design(const RobotSpec& spec, const TuneResult& result,
                                const std::filesystem::path& generated_root, const std::string& tool_version);
 

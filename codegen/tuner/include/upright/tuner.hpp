@@ -30,8 +30,20 @@ struct CompassBudget {
   int once_feasible = -1;                         // evaluations at most once the merit is below 1e6 (-1: no limit)
 };
 
+// The tuner's own targets, as fractions of the spec's requirements and the
+// actuator's limits: 1 holds the design to the spec (with the tuner's usual
+// headroom); below 1 is tighter, where the nonlinear plant or the generated
+// code missed what the linear model met (tune_on_plant, plant_check.hpp).
+struct TuneTargets {
+  double settling_fraction = 1;
+  double overshoot_fraction = 1;
+  double torque_fraction = 1;
+  double wheel_speed_fraction = 1;
+};
+
 struct TuneOptions {
   std::ostream* progress = nullptr;  // iteration lines; null: quiet
+  TuneTargets targets;
   // Ipopt iterations in all: every start runs a short screen (10 iterations,
   // at most this many); the best of them then goes on up to this total.
   int max_iterations = 50;
@@ -46,12 +58,30 @@ struct ConstraintValue {
   std::string detail;                // the physical numbers
 };
 
+// What the nonlinear plant measured of a tuned design at every robustness
+// corner (plant_check.hpp): MIL, then the generated code in the loop (SIL).
+// The worst values are the failing level's (MIL's when both pass).
+enum class PlantLevel { mil, sil };
+struct PlantMeasurement {
+  bool passed = false;
+  PlantLevel level = PlantLevel::mil;     // the last level run
+  double worst_settling_s = 0;
+  double worst_overshoot_fraction = 0;
+  double worst_torque_fraction = 0;       // of what the motor gives at that speed
+  double worst_wheel_rate_fraction = 0;   // peak step (or encoder count) rate over the actuator's limit
+  bool lost_steps_or_fell = false;
+  bool missed_sil_tolerance = false;      // SIL's tilt parted from MIL's by more than the spec allows
+  std::string failure;                    // the failed checks, when not passed
+};
+
 struct TuneResult {
   bool feasible = false;
   CascadeGains gains;
   TuneMetrics metrics;
   std::vector<ConstraintValue> constraints;  // at the returned gains
   std::string binding;               // the most violated (or the tightest) constraint
+  TuneTargets targets;               // what the design was tuned to
+  std::optional<PlantMeasurement> plant;  // set by tune_on_plant: the last check
 };
 
 // Everything the tuner computes for one choice of gains.
@@ -68,13 +98,14 @@ struct DesignEvaluation {
 
 class TuningProblem {
  public:
-  explicit TuningProblem(const RobotSpec& spec);
+  explicit TuningProblem(const RobotSpec& spec, const TuneTargets& targets = {});
   DesignEvaluation evaluate(const CascadeGains& gains) const;
   const RobotSpec& spec() const { return spec_; }
   const std::vector<LoopPlant>& plants() const { return plants_; }
 
  private:
   RobotSpec spec_;
+  TuneTargets targets_;
   std::vector<LoopPlant> plants_;     // nominal first, then the corners
 };
 

@@ -51,10 +51,6 @@ std::vector<VerifiedRun> run_scenarios(const RobotSpec& spec, const ControllerFa
 
 bool all_passed(const std::vector<VerifiedRun>& runs);
 
-// MIL of a design tuned for `spec`, summed up for the achievable analysis
-// (AchievableOptions::check_on_plant).
-PlantMeasurement mil_measurement(const RobotSpec& spec, const CascadeGains& gains);
-
 // The requirements table: one row per run, failing cells marked, then the
 // failures spelled out with their numbers.
 std::string requirements_table(const std::vector<VerifiedRun>& runs, const RobotSpec& spec, const std::string& level);
