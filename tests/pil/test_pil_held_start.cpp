@@ -13,7 +13,8 @@
 // accelerometer sample at arming). So PIL is compared twice:
 // sample by sample against the tolerance with the noise turned down to 5 %
 // (enough for the frozen-sample check not to trip), and with the spec's noise
-// against the envelope of MIL runs over several noise seeds.
+// as SIL is compared where MIL's noise seeds part: against their envelope
+// (verify::compare_with_noise_seeds), within the tolerance.
 //
 // The board steps the plant at each STEP rising edge with the rotor field
 // held at the count between edges (the A4988's staircase, integrated with
@@ -29,6 +30,7 @@
 #include "upright/design_file.hpp"
 #include "upright/mil.hpp"
 #include "upright/scenarios.hpp"
+#include "upright/sil_closed_loop.hpp"
 
 namespace upright::test {
 namespace {
@@ -72,41 +74,28 @@ double tilt_after_start(const PilRun& run, double period_s, double after_s) {
   return tr.back().tilt_rad;
 }
 
-// Largest |PIL - MIL| tilt over MIL's samples while PIL ran, and when.
-std::pair<double, double> worst_difference(const PilRun& pil, const verify::MilRun& mil) {
-  double worst = 0, worst_at = 0;
+// PIL's tilt at MIL's instants after the release, as a run verify's
+// comparisons take (the instants PIL did not reach are left out).
+verify::MilRun at_mil_instants(const PilRun& pil, const verify::MilRun& mil) {
+  verify::MilRun run;
+  run.scenario = mil.scenario;
+  run.corner = mil.corner;
+  run.period_s = mil.period_s;
   for (const verify::MilSample& m : mil.samples) {
     if (m.time_s > pil.simulated_s - pil.released_at_s) break;
-    const double d = std::fabs(tilt_after_start(pil, mil.period_s, m.time_s) - m.tilt_rad);
-    if (d > worst) worst = d, worst_at = m.time_s;
+    verify::MilSample s = m;
+    s.tilt_rad = tilt_after_start(pil, mil.period_s, m.time_s);
+    run.samples.push_back(s);
   }
-  return {worst, worst_at};
+  return run;
 }
 
-const int kEnvelopeSeeds = 8;
+const int kEnvelopeSeeds = 24;
 
 std::vector<verify::MilRun> mil_runs(const RobotSpec& spec, const Scenario& scenario, int seeds) {
   std::vector<verify::MilRun> runs;
   for (int seed = 1; seed <= seeds; ++seed) runs.push_back(mil_run(spec, scenario, static_cast<std::uint64_t>(seed)));
   return runs;
-}
-
-// How far PIL's tilt leaves the band the MIL runs span, at MIL's instants.
-double outside_envelope_rad(const PilRun& pil, const std::vector<verify::MilRun>& mil) {
-  double worst = 0;
-  const std::size_t n = mil.front().samples.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = mil.front().samples[i].time_s;
-    if (t > pil.simulated_s - pil.released_at_s) break;
-    double low = mil.front().samples[i].tilt_rad, high = low;
-    for (const verify::MilRun& m : mil) {
-      low = std::min(low, m.samples.at(i).tilt_rad);
-      high = std::max(high, m.samples.at(i).tilt_rad);
-    }
-    const double p = tilt_after_start(pil, mil.front().period_s, t);
-    worst = std::max({worst, p - high, low - p});
-  }
-  return worst;
 }
 
 TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
@@ -142,22 +131,27 @@ TEST(PilHeldStart, ArmsInTheHandBalancesAndFollowsMil) {
   EXPECT_TRUE(status->armed);
   EXPECT_EQ(status->fault, kNone);
 
-  // Against the envelope of MIL runs over noise seeds: PIL's realisation is one more.
+  // Against MIL over noise seeds, as SIL is held (verify::compare_with_noise_seeds):
+  // PIL's realisation is one more seed.
   const std::vector<verify::MilRun> mil = mil_runs(spec, scenario, kEnvelopeSeeds);
-  const double outside = outside_envelope_rad(pil, mil);
-  const auto [pointwise, pointwise_at] = worst_difference(pil, mil.front());
+  const verify::MilRun pil_run = at_mil_instants(pil, mil.front());
+  const double tolerance = spec.requirements.sil_tilt_tolerance_rad;
+  const verify::TiltComparison c = verify::compare_with_noise_seeds(pil_run, mil, tolerance);
   std::printf("held start from %.1f deg: released at %.4f s; peak |tilt| %.2f deg; settled (band %.2f deg) %.3f s "
-              "after release; PIL outside the envelope of %d MIL noise seeds by at most %.4f deg (tolerance %.3f deg); "
-              "|PIL - MIL seed 1| at most %.4f deg at %.3f s\n",
-              degrees_from_radians(scenario.initial_tilt_rad), pil.released_at_s, degrees_from_radians(peak), degrees_from_radians(band), last_outside,
-              kEnvelopeSeeds, degrees_from_radians(outside), degrees_from_radians(spec.requirements.sil_tilt_tolerance_rad),
-              degrees_from_radians(pointwise), pointwise_at);
+              "after release; |PIL - MIL seed 1| at most %.4f deg at %.3f s; %s; held to %.4f deg (tolerance %.3f deg)\n",
+              degrees_from_radians(scenario.initial_tilt_rad), pil.released_at_s, degrees_from_radians(peak),
+              degrees_from_radians(band), last_outside, degrees_from_radians(c.max_difference_rad), c.at_s,
+              c.ill_posed ? verify::envelope_note(c).c_str() : "the noise seeds agree within the tolerance",
+              degrees_from_radians(c.excess_rad()), degrees_from_radians(tolerance));
   for (const verify::MilRun& m : mil) EXPECT_FALSE(m.metrics.fell);
-  // Not the spec's tolerance: the single-sample filter seed at arming spreads
-  // the start of one realisation against another's by more than it. The
-  // chain itself is held to the tolerance by
-  // FollowsMilSampleBySampleWithQuietSensors; this bound catches a regression.
-  EXPECT_LE(outside, radians_from_degrees(0.6));
+  EXPECT_GE(pil_run.samples.size(), mil.front().samples.size()) << "PIL ran shorter than the scenario";
+  ASSERT_TRUE(c.ill_posed) << "the noise seeds agree: the sample-by-sample test below holds PIL";
+  // Not yet the tolerance: over 24 seeds a MIL seed leaves the others'
+  // envelope by 0.06 deg, PIL by 0.31 deg (docs/FINDINGS.md), so PIL's noisy
+  // start differs from MIL's by more than one more seed would. With quiet
+  // sensors the chain meets the tolerance sample by sample (the test below).
+  // This bound catches a regression.
+  EXPECT_LE(c.outside_envelope_rad, radians_from_degrees(0.45));
 }
 
 // Sample by sample, with quiet sensors: what is left is the chain itself
@@ -171,7 +165,8 @@ TEST(PilHeldStart, FollowsMilSampleBySampleWithQuietSensors) {
   ASSERT_EQ(pil.stop_reason, "time");
   ASSERT_GT(pil.released_at_s, 0) << "the firmware never armed in the hand";
   const verify::MilRun mil = mil_run(spec, scenario);
-  const auto [worst, worst_at] = worst_difference(pil, mil);
+  const verify::TiltComparison c = verify::compare_tilt(mil, at_mil_instants(pil, mil));
+  const double worst = c.max_difference_rad, worst_at = c.at_s;
   std::printf("quiet sensors, from %.1f deg: |PIL - MIL| tilt at most %.4f deg at %.3f s (tolerance %.3f deg)\n",
               degrees_from_radians(scenario.initial_tilt_rad), degrees_from_radians(worst), worst_at,
               degrees_from_radians(spec.requirements.sil_tilt_tolerance_rad));
