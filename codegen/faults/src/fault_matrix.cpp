@@ -61,7 +61,7 @@ void expect_disarmed_within(const FaultContext& c, const PilRun& run, double at_
 }
 
 void expect_refused(const PilRun& run, int fault, Checks& k) {
-  k.lt("drivers never enabled (first enable s)", first_enabled(run, 0.05), 0);
+  k.lt("drivers never enabled (first enable s)", first_armed(run), 0);
   k.eq("STEP pulses sent", static_cast<long>(run.counters.steps[0].rising_edges + run.counters.steps[1].rising_edges),
        0);
   const auto status = status_before(run, run.simulated_s);

@@ -170,6 +170,8 @@ double first_enabled(const PilRun& run, double from_s) {
   return -1;
 }
 
+double first_armed(const PilRun& run) { return first_enabled(run, kResetState_s); }
+
 double first_disabled(const PilRun& run, double from_s) {
   for (const PilSample& s : run.trajectory)
     if (s.avr_time_s >= from_s && !s.drivers_enabled) return s.avr_time_s;

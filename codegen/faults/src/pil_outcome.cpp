@@ -5,22 +5,11 @@
 
 namespace upright::faults {
 
-namespace {
-
-// Drivers enabled within the first 50 ms (reset and boot) do not count as arming.
-constexpr double kResetState_s = 0.05;
-
-}  // namespace
-
 PilOutcome pil_outcome(const PilRun& run, const RobotSpec& spec) {
   PilOutcome o;
   const std::vector<Status> status = statuses(run);
   if (!status.empty()) o.last_status = status.back();
-  for (const PilSample& s : run.trajectory)
-    if (s.drivers_enabled && s.avr_time_s > kResetState_s) {
-      o.armed_at_s = s.avr_time_s;
-      break;
-    }
+  o.armed_at_s = first_armed(run);
   o.free_from_s = run.released_at_s > 0 ? run.released_at_s : o.armed_at_s;
   o.settled_from_s = o.free_from_s + spec.requirements.settling_time_s;
   o.settles_within_run = o.armed_at_s > 0 && o.settled_from_s < run.simulated_s;

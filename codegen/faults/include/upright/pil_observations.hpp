@@ -31,6 +31,10 @@ std::optional<Status> status_before(const PilRun& run, double t);  // the last a
 void poll_status(PilOptions& o, double from_s, double to_s, double period_s = 0.02);
 
 double first_enabled(const PilRun& run, double from_s = 0);  // negative: never
+// Drivers enabled before this are the reset state, not an arming: the A4988
+// carrier pulls ENABLE low until the firmware drives the pin.
+inline constexpr double kResetState_s = 0.05;
+double first_armed(const PilRun& run);  // first_enabled after the reset state; negative: never
 double first_disabled(const PilRun& run, double from_s);     // negative: never
 bool enabled_at(const PilRun& run, double t);
 
