@@ -6,65 +6,21 @@
 // (nothing written).
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <functional>
 #include <iostream>
-#include <sstream>
+#include <stdexcept>
 
 #include "commands.hpp"
-#include "upright/mpu6050.hpp"
-#include "upright/closed_loop.hpp"
+#include "upright/file_io.hpp"
+#include "upright/physical_constants.hpp"
+#include "upright/simulation.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace upright::cli {
 
 namespace {
-
-constexpr double kDeg = radians_per_degree;
-
-// One CSV column: its header (name with unit) and how to read it off the plant.
-struct Column {
-  std::string header;
-  std::function<double(const Plant&)> value;
-};
-
-std::vector<Column> plant_columns() {
-  std::vector<Column> columns = {
-      {"time_s", [](const Plant& p) { return p.time_s(); }},
-      {"tilt_rad", [](const Plant& p) { return p.tilt_rad(); }},
-      {"tilt_rate_rad_s", [](const Plant& p) { return p.tilt_rate_rad_s(); }},
-  };
-  const char* side[2] = {"left", "right"};
-  for (int w = 0; w < 2; ++w)
-    columns.push_back({fmt::format("wheel_{}_rad", side[w]), [w](const Plant& p) { return p.wheel_angle_rad(w); }});
-  for (int w = 0; w < 2; ++w)
-    columns.push_back(
-        {fmt::format("wheel_rate_{}_rad_s", side[w]), [w](const Plant& p) { return p.wheel_rate_rad_s(w); }});
-  for (int w = 0; w < 2; ++w)
-    columns.push_back({fmt::format("commanded_{}_microsteps", side[w]),
-                       [w](const Plant& p) { return static_cast<double>(p.commanded_microsteps(w)); }});
-  for (int w = 0; w < 2; ++w)
-    columns.push_back(
-        {fmt::format("actual_{}_microsteps", side[w]), [w](const Plant& p) { return p.actual_microsteps(w); }});
-  for (int w = 0; w < 2; ++w)
-    columns.push_back(
-        {fmt::format("motor_torque_{}_N_m", side[w]), [w](const Plant& p) { return p.motor_torque_N_m(w); }});
-  columns.push_back({"position_x_m", [](const Plant& p) { return p.floor_position_m()[0]; }});
-  columns.push_back({"yaw_rad", [](const Plant& p) { return p.yaw_rad(); }});
-  // The IMU's true kinematics at its mounting point (sensor frame); the
-  // MPU6050 register columns follow them.
-  const char* axis[3] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i)
-    columns.push_back({fmt::format("imu_specific_force_{}_m_s2", axis[i]),
-                       [i](const Plant& p) { return p.imu_kinematics().specific_force_m_s2[i]; }});
-  for (int i = 0; i < 3; ++i)
-    columns.push_back({fmt::format("imu_angular_rate_{}_rad_s", axis[i]),
-                       [i](const Plant& p) { return p.imu_kinematics().angular_rate_rad_s[i]; }});
-  return columns;
-}
 
 struct Options {
   std::string spec_path;
@@ -77,89 +33,50 @@ struct Options {
   std::string csv_path;
 };
 
+Exit bad_input(const std::string& what) { return Exit{2, "upright simulate: error: " + what}; }
+
 void check_options(const Options& o) {
-  auto bad = [](const std::string& what) { throw Exit{2, "upright simulate: error: " + what}; };
-  if (!(o.seconds > 0 && o.seconds <= 3600)) bad(fmt::format("--seconds must be in (0, 3600], got {}", o.seconds));
-  if (!(std::abs(o.initial_tilt_deg) < 80)) bad(fmt::format("--initial-tilt-deg must be within +-80, got {}", o.initial_tilt_deg));
-  if (!std::isfinite(o.push_N_s) || std::abs(o.push_N_s) > 10) bad(fmt::format("--push-N-s must be within +-10, got {}", o.push_N_s));
-  if (!(o.push_at_s >= 0 && o.push_at_s < o.seconds)) bad(fmt::format("--push-at-s must be in [0, seconds), got {}", o.push_at_s));
+  if (!(o.seconds > 0 && o.seconds <= 3600)) throw bad_input(fmt::format("--seconds must be in (0, 3600], got {}", o.seconds));
+  if (!(std::abs(o.initial_tilt_deg) < 80)) throw bad_input(fmt::format("--initial-tilt-deg must be within +-80, got {}", o.initial_tilt_deg));
+  if (!std::isfinite(o.push_N_s) || std::abs(o.push_N_s) > 10) throw bad_input(fmt::format("--push-N-s must be within +-10, got {}", o.push_N_s));
+  if (!(o.push_at_s >= 0 && o.push_at_s < o.seconds)) throw bad_input(fmt::format("--push-at-s must be in [0, seconds), got {}", o.push_at_s));
 }
 
-void write_csv_atomically(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    out << text;
-    if (!out) throw Exit{2, "upright simulate: error: cannot write " + path};
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw Exit{2, "upright simulate: error: cannot write " + path};
-  }
+// Fails before simulating when the file cannot be created.
+void check_writable(const std::string& path) {
+  std::ofstream probe(path + ".tmp");
+  if (!probe) throw bad_input("cannot write " + path);
+  probe.close();
+  std::remove((path + ".tmp").c_str());
+}
+
+SimulationRequest request_from(const Options& o) {
+  SimulationRequest request;
+  request.controller = o.controller == "lqr" ? SimulatedController::lqr : SimulatedController::none;
+  request.drive = o.ideal_wheel ? WheelDrive::ideal : WheelDrive::actuator;
+  request.settings.seconds = o.seconds;
+  request.settings.initial_tilt_rad = o.initial_tilt_deg * radians_per_degree;
+  request.settings.push_N_s = o.push_N_s;
+  request.settings.push_at_s = o.push_at_s;
+  request.table = o.csv_path.empty() ? InstantTable::skip : InstantTable::record;
+  return request;
 }
 
 void run(const Options& o) {
   check_options(o);
   const RobotSpec spec = load_spec(o.spec_path);
-  if (!o.csv_path.empty()) {
-    // Fail before simulating when the file cannot be created.
-    std::ofstream probe(o.csv_path + ".tmp");
-    if (!probe) throw Exit{2, "upright simulate: error: cannot write " + o.csv_path};
-    probe.close();
-    std::remove((o.csv_path + ".tmp").c_str());
-  }
-
-  const WheelDrive drive = o.ideal_wheel ? WheelDrive::ideal : WheelDrive::actuator;
-  std::unique_ptr<LqrController> lqr;
-  if (o.controller == "lqr") lqr = std::make_unique<LqrController>(spec, drive);
-  PlantOptions plant_options;
-  plant_options.drive = drive;
-  Plant plant(spec, plant_options);
-
-  RunSettings settings;
-  settings.seconds = o.seconds;
-  settings.initial_tilt_rad = o.initial_tilt_deg * kDeg;
-  settings.push_N_s = o.push_N_s;
-  settings.push_at_s = o.push_at_s;
-
-  const std::vector<Column> columns = plant_columns();
-  // The MPU6050 as the firmware would read it: the model fed the plant's
-  // kinematics, its registers at every control instant.
-  Mpu6050 mpu = Mpu6050::configured_from_spec(spec.imu, 1);
-  const char* registers[7] = {"accel_x", "accel_y", "accel_z", "temp", "gyro_x", "gyro_y", "gyro_z"};
-  std::ostringstream csv;
-  for (size_t i = 0; i < columns.size(); ++i) csv << (i ? "," : "") << columns[i].header;
-  for (const char* r : registers) csv << ",mpu6050_" << r << "_lsb";
-  csv << '\n';
-  auto record = [&](const Plant& p) {
-    for (size_t i = 0; i < columns.size(); ++i) {
-      const double v = columns[i].value(p);
-      csv << (i ? "," : "") << fmt::format("{:.9g}", v == 0 ? 0.0 : v);  // no "-0"
+  if (!o.csv_path.empty()) check_writable(o.csv_path);
+  const SimulationRequest request = request_from(o);
+  const SimulationOutcome outcome = simulate(spec, request);
+  if (!o.csv_path.empty()) try {
+      write_file_atomically(o.csv_path, outcome.csv);
+    } catch (const std::exception&) {
+      throw bad_input("cannot write " + o.csv_path);
     }
-    mpu.advance_to(p.time_s(), p.imu_kinematics());
-    const Mpu6050Sample sample = mpu.latest_sample();
-    for (int i = 0; i < 3; ++i) csv << ',' << sample.accel_counts[i];
-    csv << ',' << sample.temp_counts;
-    for (int i = 0; i < 3; ++i) csv << ',' << sample.gyro_counts[i];
-    csv << '\n';
-  };
-  const auto start = std::chrono::steady_clock::now();
-  const std::function<void(const Plant&)> on_instant = o.csv_path.empty() ? std::function<void(const Plant&)>() : record;
-  const RunSummary summary = run_closed_loop(plant, lqr.get(), settings, on_instant);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!o.csv_path.empty()) write_csv_atomically(o.csv_path, csv.str());
-
-  std::cout << fmt::format("{}: {} s at {} Hz, controller {}, {} wheel\n", spec.name, summary.end_time_s,
-                           spec.mcu.control_rate_hz, o.controller, o.ideal_wheel ? "ideal" : "actuator");
-  if (lqr) std::cout << fmt::format("LQR closed-loop spectral radius {:.6f}\n", lqr->closed_loop_spectral_radius());
-  std::cout << fmt::format("max |tilt| {:.3f} deg, final |tilt| {:.4f} deg", summary.max_abs_tilt_rad / kDeg,
-                           summary.final_abs_tilt_rad / kDeg);
-  if (spec.actuator.type == ActuatorType::stepper && !o.ideal_wheel)
-    std::cout << fmt::format(", max rotor lag {} microsteps", summary.max_step_error_microsteps);
-  std::cout << fmt::format("\n{:.1f} x real time\n", summary.end_time_s / wall);
+  std::cout << simulation_summary_text(spec, request, outcome);
   if (!o.csv_path.empty()) std::cout << "wrote " << o.csv_path << '\n';
-  if (summary.fallen)
-    throw Exit{1, fmt::format("upright simulate: the robot fell at t = {:.3f} s", summary.end_time_s)};
+  if (outcome.summary.fallen)
+    throw Exit{1, fmt::format("upright simulate: the robot fell at t = {:.3f} s", outcome.summary.end_time_s)};
 }
 
 }  // namespace
