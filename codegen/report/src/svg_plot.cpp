@@ -63,64 +63,102 @@ std::string escape(const std::string& text) {
   return out;
 }
 
-std::string svg_plot(const PlotSpec& p, const std::vector<PlotSeries>& series) {
-  const double left = 64, right = 12, top = 26, bottom = 40;
-  const double w = p.width - left - right, h = p.height - top - bottom;
-  auto fx = [&](double x) { return p.log_x ? std::log10(x) : x; };
-  Range xr, yr;
+namespace {
+
+// The plot area inside the page and the data ranges it spans.
+struct PlotFrame {
+  static constexpr double left = 64, right = 12, top = 26, bottom = 40;
+  bool log_x = false;
+  double width = 0, height = 0;  // of the plot area
+  Range x, y;                    // x as plotted (log10 on a log axis)
+
+  double along_x(double value) const { return log_x ? std::log10(value) : value; }
+  double px(double value) const { return left + (along_x(value) - x.lo) / (x.hi - x.lo) * width; }
+  double py(double value) const { return top + (y.hi - value) / (y.hi - y.lo) * height; }
+};
+
+PlotFrame frame_of(const PlotSpec& p, const std::vector<PlotSeries>& series) {
+  PlotFrame f;
+  f.log_x = p.log_x;
+  f.width = p.width - PlotFrame::left - PlotFrame::right;
+  f.height = p.height - PlotFrame::top - PlotFrame::bottom;
   for (const PlotSeries& s : series)
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       if (p.log_x && !(s.x[i] > 0)) continue;
-      xr.add(fx(s.x[i]));
-      yr.add(s.y[i]);
+      f.x.add(f.along_x(s.x[i]));
+      f.y.add(s.y[i]);
     }
-  std::string svg = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\" role=\"img\">"
-      "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>"
-      "<text x=\"{}\" y=\"16\" font-size=\"13\" font-weight=\"bold\">{}</text>",
-      p.width, p.height, p.width, p.height, left, escape(p.title));
-  if (xr.empty() || yr.empty()) return svg + "<text x=\"80\" y=\"120\" font-size=\"12\">no data</text></svg>";
-  if (xr.hi == xr.lo) xr.hi = xr.lo + 1;
-  if (yr.hi == yr.lo) { yr.lo -= 1; yr.hi += 1; }
-  const double ystep = nice_step(yr.hi - yr.lo, 5);
-  yr.lo = std::floor(yr.lo / ystep) * ystep;
-  yr.hi = std::ceil(yr.hi / ystep) * ystep;
-  auto px = [&](double x) { return left + (fx(x) - xr.lo) / (xr.hi - xr.lo) * w; };
-  auto py = [&](double y) { return top + (yr.hi - y) / (yr.hi - yr.lo) * h; };
+  return f;
+}
 
-  svg += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#fafafa\" stroke=\"#999\"/>",
-                     left, top, w, h);
-  for (double y = yr.lo; y <= yr.hi + 1e-9 * ystep; y += ystep)
+// Widens a range of one value to a unit one, and the y range out to whole
+// steps of a nice size; returns that step.
+double settle_ranges(PlotFrame& f) {
+  if (f.x.hi == f.x.lo) f.x.hi = f.x.lo + 1;
+  if (f.y.hi == f.y.lo) { f.y.lo -= 1; f.y.hi += 1; }
+  const double ystep = nice_step(f.y.hi - f.y.lo, 5);
+  f.y.lo = std::floor(f.y.lo / ystep) * ystep;
+  f.y.hi = std::ceil(f.y.hi / ystep) * ystep;
+  return ystep;
+}
+
+// The plot area and its horizontal grid lines with their labels.
+std::string y_grid(const PlotFrame& f, double ystep) {
+  const double left = PlotFrame::left, top = PlotFrame::top;
+  std::string svg = fmt::format(
+      "<rect x=\"{}\" y=\"{}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#fafafa\" stroke=\"#999\"/>", left, top,
+      f.width, f.height);
+  for (double y = f.y.lo; y <= f.y.hi + 1e-9 * ystep; y += ystep)
     svg += fmt::format("<line x1=\"{}\" x2=\"{:.1f}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
                        "<text x=\"{}\" y=\"{:.1f}\" font-size=\"10\" text-anchor=\"end\">{}</text>",
-                       left, left + w, py(y), py(y), left - 4, py(y) + 3, number(std::fabs(y) < 1e-12 ? 0 : y));
-  if (p.log_x) {
-    for (double d = std::floor(xr.lo); d <= std::ceil(xr.hi); d += 1) {
-      if (d < xr.lo - 1e-9 || d > xr.hi + 1e-9) continue;
-      const double x = left + (d - xr.lo) / (xr.hi - xr.lo) * w;
-      svg += fmt::format("<line x1=\"{:.1f}\" x2=\"{:.1f}\" y1=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
-                         "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" text-anchor=\"middle\">{}</text>",
-                         x, x, top, top + h, x, top + h + 13, number(std::pow(10.0, d)));
+                       left, left + f.width, f.py(y), f.py(y), left - 4, f.py(y) + 3,
+                       number(std::fabs(y) < 1e-12 ? 0 : y));
+  return svg;
+}
+
+// Vertical grid lines and their labels: at each decade on a log axis, at a
+// nice step on a linear one.
+std::string x_grid(const PlotFrame& f) {
+  const double top = PlotFrame::top, bottom_edge = PlotFrame::top + f.height;
+  auto tick = [&](double x, const std::string& label) {
+    return fmt::format("<line x1=\"{:.1f}\" x2=\"{:.1f}\" y1=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
+                       "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" text-anchor=\"middle\">{}</text>",
+                       x, x, top, bottom_edge, x, bottom_edge + 13, label);
+  };
+  std::string svg;
+  if (f.log_x) {
+    for (double d = std::floor(f.x.lo); d <= std::ceil(f.x.hi); d += 1) {
+      if (d < f.x.lo - 1e-9 || d > f.x.hi + 1e-9) continue;
+      svg += tick(PlotFrame::left + (d - f.x.lo) / (f.x.hi - f.x.lo) * f.width, number(std::pow(10.0, d)));
     }
   } else {
-    const double xstep = nice_step(xr.hi - xr.lo, 8);
-    for (double x = std::ceil(xr.lo / xstep) * xstep; x <= xr.hi + 1e-9 * xstep; x += xstep)
-      svg += fmt::format("<line x1=\"{:.1f}\" x2=\"{:.1f}\" y1=\"{}\" y2=\"{:.1f}\" stroke=\"#ddd\"/>"
-                         "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\" text-anchor=\"middle\">{}</text>",
-                         px(x), px(x), top, top + h, px(x), top + h + 13, number(x));
+    const double xstep = nice_step(f.x.hi - f.x.lo, 8);
+    for (double x = std::ceil(f.x.lo / xstep) * xstep; x <= f.x.hi + 1e-9 * xstep; x += xstep)
+      svg += tick(f.px(x), number(x));
   }
-  svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" font-size=\"11\" text-anchor=\"middle\">{}</text>", left + w / 2,
-                     p.height - 6, escape(p.x_label));
-  svg += fmt::format("<text x=\"12\" y=\"{:.1f}\" font-size=\"11\" text-anchor=\"middle\" "
+  return svg;
+}
+
+std::string axis_labels(const PlotSpec& p, const PlotFrame& f) {
+  const double middle_y = PlotFrame::top + f.height / 2;
+  return fmt::format("<text x=\"{:.1f}\" y=\"{}\" font-size=\"11\" text-anchor=\"middle\">{}</text>",
+                     PlotFrame::left + f.width / 2, p.height - 6, escape(p.x_label)) +
+         fmt::format("<text x=\"12\" y=\"{:.1f}\" font-size=\"11\" text-anchor=\"middle\" "
                      "transform=\"rotate(-90 12 {:.1f})\">{}</text>",
-                     top + h / 2, top + h / 2, escape(p.y_label));
-  double legend_x = left + w;
+                     middle_y, middle_y, escape(p.y_label));
+}
+
+// Each series' polyline and its legend entry, the legend filled from the
+// right, last series first.
+std::string series_and_legend(const PlotSpec& p, const std::vector<PlotSeries>& series, const PlotFrame& f) {
+  std::string svg;
+  double legend_x = PlotFrame::left + f.width;
   for (auto it = series.rbegin(); it != series.rend(); ++it) {
     const PlotSeries& s = *it;
     std::string points;
-    for (std::size_t i : thinned(std::min(s.x.size(), s.y.size()), static_cast<int>(w))) {
+    for (std::size_t i : thinned(std::min(s.x.size(), s.y.size()), static_cast<int>(f.width))) {
       if ((p.log_x && !(s.x[i] > 0)) || !std::isfinite(s.y[i])) continue;
-      points += fmt::format("{:.1f},{:.1f} ", px(s.x[i]), py(s.y[i]));
+      points += fmt::format("{:.1f},{:.1f} ", f.px(s.x[i]), f.py(s.y[i]));
     }
     svg += fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"1.6\"{} points=\"{}\"/>", s.color,
                        s.dashed ? " stroke-dasharray=\"5 3\"" : "", points);
@@ -129,7 +167,24 @@ std::string svg_plot(const PlotSpec& p, const std::vector<PlotSeries>& series) {
                        "<text x=\"{:.1f}\" y=\"16\" font-size=\"11\">{}</text>",
                        legend_x, legend_x + 14, s.color, legend_x + 17, escape(s.label));
   }
-  return svg + "</svg>";
+  return svg;
+}
+
+}  // namespace
+
+std::string svg_plot(const PlotSpec& p, const std::vector<PlotSeries>& series) {
+  PlotFrame frame = frame_of(p, series);
+  std::string svg = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" viewBox=\"0 0 {} {}\" role=\"img\">"
+      "<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>"
+      "<text x=\"{}\" y=\"16\" font-size=\"13\" font-weight=\"bold\">{}</text>",
+      p.width, p.height, p.width, p.height, PlotFrame::left, escape(p.title));
+  if (frame.x.empty() || frame.y.empty()) return svg + "<text x=\"80\" y=\"120\" font-size=\"12\">no data</text></svg>";
+  const double ystep = settle_ranges(frame);
+  svg += y_grid(frame, ystep);
+  svg += x_grid(frame);
+  svg += axis_labels(p, frame);
+  return svg + series_and_legend(p, series, frame) + "</svg>";
 }
 
 }  // namespace upright::report
