@@ -71,26 +71,8 @@ class NonlinearModel {
   bool stepper_states_;
 };
 
-}  // namespace
-
-LinearModel linearize(const RobotSpec& spec, LinearInput input, PlantOptions options) {
-  options.mount = Mount::floor;
-  options.drive = input == LinearInput::actuator       ? WheelDrive::actuator
-                  : input == LinearInput::wheel_torque ? WheelDrive::torque
-                                                       : WheelDrive::ideal;
-  Plant plant(spec, options);
-  Plant::Model& model = plant.model();
-  model.dc_motor.coulomb_friction_N_m = 0;  // a dead band at rest, not a slope
-  const bool stepper_states = model.kind == MotorKind::stepper;
-  const NonlinearModel nonlinear(model, stepper_states);
-
-  LinearModel lm;
-  lm.states = kWheelStates;
-  if (stepper_states) {
-    lm.states.push_back("command_left_rad");
-    lm.states.push_back("command_right_rad");
-  }
-  lm.outputs = kOutputs;
+// The names of the model's inputs and the one line saying what they are.
+void name_inputs(LinearModel& lm, const Plant::Model& model) {
   switch (model.kind) {
     case MotorKind::stepper:
       lm.inputs = {"command_rate_left_rad_s", "command_rate_right_rad_s"};
@@ -110,7 +92,10 @@ LinearModel linearize(const RobotSpec& spec, LinearInput input, PlantOptions opt
       lm.input_note = "acceleration of each wheel relative to the body (kinematic wheel)";
       break;
   }
+}
 
+// A, B, C and D by central differences about the rest point.
+void differentiate_at_rest(const NonlinearModel& nonlinear, LinearModel& lm) {
   const int n = nonlinear.state_count(), m = 2, p = static_cast<int>(kOutputs.size());
   const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(n), u0 = Eigen::VectorXd::Zero(m);
   lm.A.resize(n, n);
@@ -134,6 +119,29 @@ LinearModel linearize(const RobotSpec& spec, LinearInput input, PlantOptions opt
   };
   for (int j = 0; j < n; ++j) difference(j, Along::state, lm.A, lm.C);
   for (int j = 0; j < m; ++j) difference(j, Along::input, lm.B, lm.D);
+}
+
+}  // namespace
+
+LinearModel linearize(const RobotSpec& spec, LinearInput input, PlantOptions options) {
+  options.mount = Mount::floor;
+  options.drive = input == LinearInput::actuator       ? WheelDrive::actuator
+                  : input == LinearInput::wheel_torque ? WheelDrive::torque
+                                                       : WheelDrive::ideal;
+  Plant plant(spec, options);
+  Plant::Model& model = plant.model();
+  model.dc_motor.coulomb_friction_N_m = 0;  // a dead band at rest, not a slope
+  const bool stepper_states = model.kind == MotorKind::stepper;
+
+  LinearModel lm;
+  lm.states = kWheelStates;
+  if (stepper_states) {
+    lm.states.push_back("command_left_rad");
+    lm.states.push_back("command_right_rad");
+  }
+  lm.outputs = kOutputs;
+  name_inputs(lm, model);
+  differentiate_at_rest(NonlinearModel(model, stepper_states), lm);
   return lm;
 }
 
