@@ -224,6 +224,75 @@ Eigen::Vector2d LqrLoop::step(const Eigen::VectorXd& x, long k) {
   return next;
 }
 
+namespace {
+
+// What run_lqr steps: the nonlinear Simbody plant, or the linear model's
+// discrete step with the push's way into it.
+class LqrRunPlant {
+ public:
+  LqrRunPlant(const LqrPlantModel& p, const RobotSpec& spec, const Scenario& sc, LqrPlantKind kind)
+      : p_(p), rows_(p.model), x_(Eigen::VectorXd::Zero(p.states())) {
+    if (kind == LqrPlantKind::nonlinear) {
+      plant_ = std::make_unique<Plant>(spec);
+      PlantPoint start;
+      start.tilt_rad = sc.initial_tilt_rad;
+      plant_->reset(start);
+      x_ = plant_state(*plant_, p.model);
+    } else {
+      x_[rows_.tilt] = sc.initial_tilt_rad;
+    }
+  }
+
+  const Eigen::VectorXd& state() const { return x_; }
+
+  // Holds `held` over step k with the push's impulse; true once the robot has fallen.
+  bool advance(long k, const Eigen::Vector2d& held, double push_N_s) {
+    if (plant_) {
+      if (push_N_s != 0) plant_->push_next_interval(push_N_s);
+      plant_->step_to((k + 1) * p_.period_s, actuator_inputs(p_, held));
+      x_ = plant_state(*plant_, p_.model);
+      return plant_->fallen();
+    }
+    x_ = p_.Ad * x_ + p_.Bd * held + push_N_s * p_.push_response;
+    return std::fabs(x_[rows_.tilt]) >= PlantOptions{}.fallen_angle_rad || !x_.allFinite();
+  }
+
+ private:
+  const LqrPlantModel& p_;
+  const StateRows rows_;
+  std::unique_ptr<Plant> plant_;
+  Eigen::VectorXd x_;
+};
+
+// The largest wheel acceleration of a run: the stepper's commanded one from
+// the loop, the DC motor's from successive wheel rates.
+class PeakWheelAcceleration {
+ public:
+  explicit PeakWheelAcceleration(const LqrPlantModel& p) : p_(p), rows_(p.model) {}
+
+  void observe(long k, const Eigen::VectorXd& x, const LqrLoop& loop) {
+    if (p_.actuator == ActuatorType::stepper) {
+      peak_ = std::max(peak_, loop.last_accel_rad_s2());
+      return;
+    }
+    for (int w = 0; w < 2; ++w) {
+      const double rate = x[rows_.rate[w]];
+      if (k > 0) peak_ = std::max(peak_, std::fabs(rate - previous_rate_[w]) / p_.period_s);
+      previous_rate_[w] = rate;
+    }
+  }
+
+  double rad_s2() const { return peak_; }
+
+ private:
+  const LqrPlantModel& p_;
+  const StateRows rows_;
+  double previous_rate_[2] = {0, 0};
+  double peak_ = 0;
+};
+
+}  // namespace
+
 LqrRun run_lqr(const LqrPlantModel& p, const LqrDesign& design, const Scenario& sc, LqrPlantKind kind,
                const RobotSpec* plant_spec) {
   const RobotSpec& spec = plant_spec ? *plant_spec : p.spec;
@@ -234,60 +303,25 @@ LqrRun run_lqr(const LqrPlantModel& p, const LqrDesign& design, const Scenario& 
   out.run.scenario = sc.name;
   out.run.period_s = T;
   const long steps = std::lround(sc.duration_s / T);
-  const long push_step = sc.push_N_s != 0 ? std::lround(sc.push_at_s / T) : -1;
-  const int push_steps = push_intervals(kPushDuration_s, T);
-  const double fallen_rad = PlantOptions{}.fallen_angle_rad;
+  const PushSchedule push(sc, T);
 
-  std::unique_ptr<Plant> plant;
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(p.states());
-  if (kind == LqrPlantKind::nonlinear) {
-    plant = std::make_unique<Plant>(spec);
-    PlantPoint start;
-    start.tilt_rad = sc.initial_tilt_rad;
-    plant->reset(start);
-    x = plant_state(*plant, p.model);
-  } else {
-    x[rows.tilt] = sc.initial_tilt_rad;
-  }
-
+  LqrRunPlant plant(p, spec, sc, kind);
   LqrLoop loop(p, design, sc.speed_step_m_s);
-  double previous_rate[2] = {0, 0};
+  PeakWheelAcceleration peak_accel(p);
   out.run.samples.reserve(steps);
   for (long k = 0; k < steps; ++k) {
     const Eigen::Vector2d held = loop.applied();
-    out.run.samples.push_back(sample_of(p, spec, laws, rows, x, held, k * T, sc.speed_step_m_s));
-    loop.step(x, k);
-    if (p.actuator == ActuatorType::stepper) {
-      out.peak_wheel_accel_rad_s2 = std::max(out.peak_wheel_accel_rad_s2, loop.last_accel_rad_s2());
-    } else {
-      for (int w = 0; w < 2; ++w) {
-        const double rate = x[rows.rate[w]];
-        if (k > 0) out.peak_wheel_accel_rad_s2 = std::max(out.peak_wheel_accel_rad_s2, std::fabs(rate - previous_rate[w]) / T);
-        previous_rate[w] = rate;
-      }
-    }
-    const double push_N_s = push_step >= 0 && k >= push_step && k < push_step + push_steps ? sc.push_N_s / push_steps : 0;
-    bool fallen = false;
-    if (plant) {
-      if (push_N_s != 0) plant->push_next_interval(push_N_s);
-      plant->step_to((k + 1) * T, actuator_inputs(p, held));
-      x = plant_state(*plant, p.model);
-      fallen = plant->fallen();
-    } else {
-      x = p.Ad * x + p.Bd * held + push_N_s * p.push_response;
-      fallen = std::fabs(x[rows.tilt]) >= fallen_rad || !x.allFinite();
-    }
-    if (fallen) {
+    out.run.samples.push_back(sample_of(p, spec, laws, rows, plant.state(), held, k * T, sc.speed_step_m_s));
+    loop.step(plant.state(), k);
+    peak_accel.observe(k, plant.state(), loop);
+    if (plant.advance(k, held, push.impulse_N_s(k))) {
       out.run.metrics.fell = true;
       out.run.metrics.fell_at_s = (k + 1) * T;
       break;
     }
   }
-  const bool fell = out.run.metrics.fell;
-  const double fell_at = out.run.metrics.fell_at_s;
-  out.run.metrics = verify::compute_metrics(out.run.samples, T, sc, spec);
-  out.run.metrics.fell = fell;
-  out.run.metrics.fell_at_s = fell_at;
+  out.peak_wheel_accel_rad_s2 = peak_accel.rad_s2();
+  out.run.metrics = verify::finished_metrics(out.run, sc, spec);
   return out;
 }
 

@@ -173,8 +173,7 @@ class ScenarioScript {
       : sc_(sc),
         command_every_(std::max(1L, std::lround(options.command_interval_s / T))),
         speed_command_mm_s_(static_cast<int16_t>(std::lround(sc.speed_step_m_s * 1000))),
-        push_step_(sc.push_N_s != 0 ? std::lround(sc.push_at_s / T) : -1),
-        push_steps_(push_intervals(kPushDuration_s, T)) {}
+        push_(sc, T) {}
 
   void command(long k, MilSample& s) const {
     if (sc_.speed_step_m_s == 0 || k < 0) return;
@@ -183,17 +182,13 @@ class ScenarioScript {
     s.speed_command_m_s = sc_.speed_step_m_s;
   }
 
-  double push_N_s(long k) const {
-    const bool pushing = push_step_ >= 0 && k >= push_step_ && k < push_step_ + push_steps_;
-    return pushing ? sc_.push_N_s / push_steps_ : 0.0;
-  }
+  double push_N_s(long k) const { return push_.impulse_N_s(k); }
 
  private:
   const Scenario& sc_;
   long command_every_;
   int16_t speed_command_mm_s_;
-  long push_step_;
-  int push_steps_;
+  PushSchedule push_;
 };
 
 }  // namespace
@@ -253,12 +248,15 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
     }
     if (plant.fallen() && options.stop_when_fallen) break;
   }
-  const bool fell = run.metrics.fell;
-  const double fell_at = run.metrics.fell_at_s;
-  run.metrics = compute_metrics(run.samples, T, scenario, spec);
-  run.metrics.fell = fell;
-  run.metrics.fell_at_s = fell_at;
+  run.metrics = finished_metrics(run, scenario, spec);
   return run;
+}
+
+MilMetrics finished_metrics(const MilRun& run, const Scenario& scenario, const RobotSpec& spec) {
+  MilMetrics metrics = compute_metrics(run.samples, run.period_s, scenario, spec);
+  metrics.fell = run.metrics.fell;
+  metrics.fell_at_s = run.metrics.fell_at_s;
+  return metrics;
 }
 
 MilMetrics compute_metrics(const std::vector<MilSample>& samples, double T, const Scenario& sc, const RobotSpec& spec) {

@@ -29,6 +29,16 @@ int push_intervals(double duration_s, double period_s) {
   return std::max(1, static_cast<int>(std::lround(duration_s / period_s)));
 }
 
+PushSchedule::PushSchedule(const Scenario& scenario, double period_s)
+    : push_N_s_(scenario.push_N_s),
+      first_step_(scenario.push_N_s != 0 ? std::lround(scenario.push_at_s / period_s) : -1),
+      steps_(push_intervals(kPushDuration_s, period_s)) {}
+
+double PushSchedule::impulse_N_s(long step) const {
+  const bool pushing = first_step_ >= 0 && step >= first_step_ && step < first_step_ + steps_;
+  return pushing ? push_N_s_ / steps_ : 0.0;
+}
+
 bool has_excitation(const Scenario& scenario, Excitation excitation) {
   switch (excitation) {
     case Excitation::initial_tilt: return scenario.initial_tilt_rad != 0;

@@ -122,6 +122,10 @@ MilRun run_mil(const RobotSpec& spec, const Scenario& scenario,
 MilMetrics compute_metrics(const std::vector<MilSample>& samples, double period_s, const Scenario& scenario,
                            const RobotSpec& spec);
 
+// A finished run's metrics from its samples, keeping the runner's fell and
+// fell_at_s.
+MilMetrics finished_metrics(const MilRun& run, const Scenario& scenario, const RobotSpec& spec);
+
 // Rows of the CSV written by `upright verify --csv-dir`.
 std::string mil_csv(const MilRun& run);
 

@@ -26,6 +26,19 @@ inline constexpr double kPushDuration_s = 0.02;
 // The control intervals a push of duration_s spreads over (at least one).
 int push_intervals(double duration_s, double period_s);
 
+// A scenario's push as the impulse of each control interval: its N s spread
+// evenly over kPushDuration_s from push_at_s; none for a scenario without one.
+class PushSchedule {
+ public:
+  PushSchedule(const Scenario& scenario, double period_s);
+  double impulse_N_s(long step) const;  // step 0 at the scenario's start
+
+ private:
+  double push_N_s_;
+  long first_step_;  // -1: no push
+  int steps_;
+};
+
 // A scenario that starts balanced (a push, a speed step) follows this long
 // of balancing from boot, in the linear model and on the nonlinear plant
 // (MilOptions::trim_s) alike: whatever of the accelerometer bias's start-up
