@@ -104,23 +104,19 @@ void set_dc_motor(data& d, const RobotSpec& spec) {
   d.set("dc_motor_flag", "1");
 }
 
-data template_data(const RobotSpec& spec, const std::string& tool_version) {
-  const McuSpec& mcu = spec.mcu;
-  const ImuSpec& imu = spec.imu;
-  if (mcu.control_rate_hz > imu.sample_rate_hz)
-    throw FirmwareConfigError(fmt::format("mcu.control_rate_hz {} above imu.sample_rate_hz {}: samples would repeat",
-                                          mcu.control_rate_hz, imu.sample_rate_hz));
-  const Timer2Setting t2 = control_timer(mcu.clock_hz, mcu.control_rate_hz);
-  const UartSetting uart = uart_setting(mcu.clock_hz, spec.link.baud);
-  const double rad_to_decideg = 1800.0 / pi;
-  const double gyro_lsb_per_dps = imu.gyro_lsb_per_dps();
-  data d;
+// The tool, the spec and the robot the header is for.
+void set_identity(data& d, const RobotSpec& spec, const std::string& tool_version) {
   d.set("tool_version", tool_version);
   d.set("spec_file", std::filesystem::path(spec.source_path).filename().string());
   d.set("spec_sha256", spec.source_sha256);
   d.set("robot", spec.name);
   d.set("controller_namespace", fixedpoint::robot_identifier(spec.name));
   d.set("config_id_hex", fmt::format("{:04X}", config_id(spec)));
+}
+
+// The clock and Timer2's control interrupt.
+void set_control_timer(data& d, const McuSpec& mcu) {
+  const Timer2Setting t2 = control_timer(mcu.clock_hz, mcu.control_rate_hz);
   d.set("clock_hz", std::to_string(std::lround(mcu.clock_hz)));
   d.set("control_rate_hz", std::to_string(std::lround(mcu.control_rate_hz)));
   d.set("control_clock_select", std::to_string(t2.clock_select));
@@ -128,6 +124,11 @@ data template_data(const RobotSpec& spec, const std::string& tool_version) {
   d.set("control_timer_top", std::to_string(t2.top));
   d.set("control_timer_counts", std::to_string(t2.top + 1));
   d.set("control_period_us", std::to_string(std::lround(1e6 / mcu.control_rate_hz)));
+}
+
+// The MPU6050's bus, registers and scales, and the firmware's sensor checks.
+void set_imu(data& d, const McuSpec& mcu, const ImuSpec& imu) {
+  const double gyro_lsb_per_dps = imu.gyro_lsb_per_dps();
   d.set("imu_address_hex", hex2(imu.i2c_address));
   d.set("i2c_clock_hz", std::to_string(std::lround(imu.i2c_clock_hz)));
   d.set("twi_bit_rate", std::to_string(twi_bit_rate(mcu.clock_hz, imu.i2c_clock_hz)));
@@ -146,6 +147,12 @@ data template_data(const RobotSpec& spec, const std::string& tool_version) {
   d.set("accel_norm_tolerance_permille", std::to_string(kAccelNormTolerancePermille));
   d.set("calibration_samples", std::to_string(kCalibrationSamples));
   d.set("calibration_still_spread_lsb", std::to_string(std::lround(kCalibrationStillDps * gyro_lsb_per_dps)));
+}
+
+// The HC-05's UART and the commands it carries, with their limits.
+void set_link_and_limits(data& d, const RobotSpec& spec) {
+  const UartSetting uart = uart_setting(spec.mcu.clock_hz, spec.link.baud);
+  const double rad_to_decideg = 1800.0 / pi;
   d.set("baud", std::to_string(spec.link.baud));
   d.set("ubrr", std::to_string(uart.ubrr));
   d.set("baud_actual", fmt::format("{:.0f}", uart.actual_baud));
@@ -156,6 +163,10 @@ data template_data(const RobotSpec& spec, const std::string& tool_version) {
   d.set("fall_cutoff_decideg", std::to_string(std::lround(spec.controller.limits.fall_cutoff_rad * rad_to_decideg)));
   d.set("rearm_tilt_decideg", std::to_string(std::lround(spec.controller.limits.rearm_tilt_rad * rad_to_decideg)));
   d.set("rearm_hold_ms", std::to_string(kRearmHoldMs));
+}
+
+// The battery's cut-off, its divider into the ADC, and the status LED's slots.
+void set_battery_and_led(data& d, const RobotSpec& spec) {
   const BatterySpec& bat = spec.battery;
   d.set("battery_cutoff_mv", std::to_string(std::lround(bat.low_cutoff_V * 1000)));
   d.set("battery_recover_mv", std::to_string(std::lround((bat.low_cutoff_V + kBatteryRecoverMarginV) * 1000)));
@@ -164,7 +175,21 @@ data template_data(const RobotSpec& spec, const std::string& tool_version) {
   d.set("battery_trip_ms", std::to_string(kBatteryTripMs));
   if ((bat.low_cutoff_V + kBatteryRecoverMarginV) / bat.adc_divider_ratio >= bat.adc_reference_V)
     throw FirmwareConfigError("battery: the cut-off voltage through the divider exceeds the ADC reference");
-  d.set("led_slot_shift", std::to_string(std::max(0L, std::lround(std::log2(kLedSlotS * mcu.control_rate_hz)))));
+  d.set("led_slot_shift", std::to_string(std::max(0L, std::lround(std::log2(kLedSlotS * spec.mcu.control_rate_hz)))));
+}
+
+data template_data(const RobotSpec& spec, const std::string& tool_version) {
+  if (spec.mcu.control_rate_hz > spec.imu.sample_rate_hz)
+    throw FirmwareConfigError(fmt::format("mcu.control_rate_hz {} above imu.sample_rate_hz {}: samples would repeat",
+                                          spec.mcu.control_rate_hz, spec.imu.sample_rate_hz));
+  // In the order of the checks each makes, so that a spec with several
+  // faults is told the same first one.
+  data d;
+  set_control_timer(d, spec.mcu);
+  set_link_and_limits(d, spec);
+  set_identity(d, spec, tool_version);
+  set_imu(d, spec.mcu, spec.imu);
+  set_battery_and_led(d, spec);
   if (spec.actuator.type == ActuatorType::stepper) {
     set_stepper(d, spec);
   } else {

@@ -80,10 +80,9 @@ std::string table_rows(const std::vector<uint16_t>& entries) {
   return out;
 }
 
-data template_data(const RobotSpec& spec, const Generation& g, const GenerationInfo& info) {
-  const FixedPointPlan& plan = g.plan;
-  auto plan_max = [&plan](const RuntimeGain&) { return plan.max_gain_percent / 100.0; };
-  data d;
+// Where the files come from and what they are for: the tool, the robot,
+// the spec and design they were made from, the actuator.
+void set_identity(data& d, const RobotSpec& spec, const FixedPointPlan& plan, const GenerationInfo& info) {
   d.set("tool_version", info.tool_version);
   d.set("robot", spec.name);
   d.set("namespace", robot_identifier(spec.name));
@@ -99,6 +98,10 @@ data template_data(const RobotSpec& spec, const Generation& g, const GenerationI
   d.set("dc_motor_flag", plan.dc_motor ? "1" : "0");
   d.set("actuator", plan.dc_motor ? "dc_motor" : "stepper");
   d.set("byte_aligned", plan.byte_aligned ? "true" : "false");
+}
+
+// The plan's constants and the atan2's flash tables.
+void set_constants_and_tables(data& d, const FixedPointPlan& plan) {
   d.set("constants", list_of(plan.constants, [](const Constant& c) {
           data item;
           item.set("name", c.name);
@@ -112,8 +115,14 @@ data template_data(const RobotSpec& spec, const Generation& g, const GenerationI
   d.set("atan_reciprocal_entries", std::to_string(plan.atan_reciprocal_table.size()));
   d.set("atan_excess_table", table_rows(plan.atan_excess_table));
   d.set("atan_excess_entries", std::to_string(plan.atan_excess_table.size()));
+  d.set("atan_error", num(plan.atan_error_rad));
+}
+
+// The gains the ground station may scale (MSP SET_PID), up to max_gain_percent.
+void set_runtime_gains(data& d, const FixedPointPlan& plan) {
+  const double max_scale = plan.max_gain_percent / 100.0;
   d.set("max_gain_percent", std::to_string(plan.max_gain_percent));
-  d.set("runtime_gains", list_of(plan.runtime_gains, [&](const RuntimeGain& g) {
+  d.set("runtime_gains", list_of(plan.runtime_gains, [max_scale](const RuntimeGain& g) {
           data item;
           item.set("name", g.name);
           item.set("field", g.field);
@@ -123,10 +132,14 @@ data template_data(const RobotSpec& spec, const Generation& g, const GenerationI
           item.set("shift", std::to_string(g.shift));
           item.set("si_per_k", num(g.si_per_k));
           item.set("form", g.form);
-          item.set("max", num(g.default_value * plan_max(g)));
+          item.set("max", num(g.default_value * max_scale));
           return item;
         }));
-  d.set("atan_error", num(plan.atan_error_rad));
+}
+
+// Every signal's format, range and error bound, the error budgets and the
+// places that saturate.
+void set_signals(data& d, const FixedPointPlan& plan) {
   for (const Signal& s : plan.signals) d.set(s.name + "_doc", signal_doc(s));
   d.set("signals", list_of(plan.signals, [](const Signal& s) {
           data item;
@@ -153,6 +166,10 @@ data template_data(const RobotSpec& spec, const Generation& g, const GenerationI
           return item;
         }));
   d.set("sites", list_of(plan.saturation_sites, [](const std::string& s) { return data("name", s); }));
+}
+
+// The generated files and the static ones beside them, with their sha256.
+void set_files(data& d, const GenerationInfo& info) {
   const std::vector<std::string> names{"controller.hpp", "controller.cpp", "params.hpp", "manifest.json"};
   d.set("files", list_of(names, [](const std::string& s) { return data("name", s); }));
   const fs::path statics = static_dir(info.templates_dir);
@@ -161,6 +178,15 @@ data template_data(const RobotSpec& spec, const Generation& g, const GenerationI
           item.set("sha256", sha256_hex(read_text(statics / s)));
           return item;
         }));
+}
+
+data template_data(const RobotSpec& spec, const Generation& g, const GenerationInfo& info) {
+  data d;
+  set_identity(d, spec, g.plan, info);
+  set_constants_and_tables(d, g.plan);
+  set_runtime_gains(d, g.plan);
+  set_signals(d, g.plan);
+  set_files(d, info);
   return d;
 }
 
