@@ -33,13 +33,11 @@ void run_build(const BuildOptions& o) {
 }  // namespace
 
 void add_build_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("build", "Build the AVR firmware (ELF, HEX, map) and check its memory budgets");
-  auto o = std::make_shared<BuildOptions>();
-  cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
-  cmd->add_option("--generated", o->generated_dir, "generated controller folder (default generated/<robot>/)");
-  cmd->add_option("--build-dir", o->build_dir, "build folder (default build/avr/<robot>/)");
-  cmd->add_option("--templates", o->templates_dir, "templates folder");
-  cmd->callback([o] { run_build(*o); });
+  const auto [cmd, o] =
+      add_spec_command(app, "build", "Build the AVR firmware (ELF, HEX, map) and check its memory budgets", run_build);
+  add_generated_dir_option(*cmd, o->generated_dir);
+  add_firmware_build_dir_option(*cmd, o->build_dir);
+  add_templates_dir_option(*cmd, o->templates_dir);
 }
 
 }  // namespace upright::cli

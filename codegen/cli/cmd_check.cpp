@@ -6,14 +6,18 @@
 
 namespace upright::cli {
 
+namespace {
+
+struct CheckOptions {
+  std::string spec_path;
+};
+
+void run_check(const CheckOptions& o) { std::cout << summary_text(load_spec(o.spec_path)); }
+
+}  // namespace
+
 void add_check_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("check", "Validate a robot spec and print its derived figures");
-  auto spec_path = std::make_shared<std::string>();
-  cmd->add_option("SPEC", *spec_path, "robot spec (models/<robot>.yaml)")->required();
-  cmd->callback([spec_path] {
-    const RobotSpec spec = load_spec(*spec_path);
-    std::cout << summary_text(spec);
-  });
+  add_spec_command(app, "check", "Validate a robot spec and print its derived figures", run_check);
 }
 
 }  // namespace upright::cli

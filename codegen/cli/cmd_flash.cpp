@@ -72,17 +72,15 @@ void run_flash(const FlashOptions& o) {
 }  // namespace
 
 void add_flash_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("flash", "Write the firmware to the robot through its bootloader (avrdude)");
-  auto o = std::make_shared<FlashOptions>();
-  cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
+  const auto [cmd, o] =
+      add_spec_command(app, "flash", "Write the firmware to the robot through its bootloader (avrdude)", run_flash);
   cmd->add_option("--port", o->port, "serial port of the robot (e.g. /dev/ttyUSB0)");
   cmd->add_option("--baud", o->baud, "bootloader baud rate")->check(CLI::IsMember({57600, 115200}));
   cmd->add_option("--programmer", o->programmer, "avrdude programmer type");
   cmd->add_option("--hex", o->hex, "HEX file to write (default: the one `upright build` makes)");
-  cmd->add_option("--build-dir", o->build_dir, "build folder (default build/avr/<robot>/)");
+  add_firmware_build_dir_option(*cmd, o->build_dir);
   cmd->add_option("--avrdude", o->avrdude, "avrdude program");
   cmd->add_flag("--dry-run", o->dry_run, "print the avrdude command and do nothing");
-  cmd->callback([o] { run_flash(*o); });
 }
 
 }  // namespace upright::cli

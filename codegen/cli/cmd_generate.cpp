@@ -62,14 +62,12 @@ void run_generate(const GenerateOptions& o) {
 }  // namespace
 
 void add_generate_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("generate", "Generate the fixed-point controller into generated/<robot>/");
-  auto o = std::make_shared<GenerateOptions>();
-  cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
+  const auto [cmd, o] =
+      add_spec_command(app, "generate", "Generate the fixed-point controller into generated/<robot>/", run_generate);
   cmd->add_option("--design", o->design_path, "design file (default generated/<robot>/design.yaml)");
   cmd->add_option("--out", o->out_dir, "output folder (default generated/<robot>/ beside models/)");
-  cmd->add_option("--templates", o->templates_dir, "templates folder");
+  add_templates_dir_option(*cmd, o->templates_dir);
   cmd->add_flag("--check", o->check, "exit 1 naming the files that differ from a fresh generation");
-  cmd->callback([o] { run_generate(*o); });
 }
 
 }  // namespace upright::cli

@@ -202,9 +202,8 @@ void run_pil_command(const PilCliOptions& c) {
 }  // namespace
 
 void add_pil_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("pil", "Run the firmware ELF on the simulated ATmega328P wired to the simulated robot");
-  auto o = std::make_shared<PilCliOptions>();
-  cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
+  const auto [cmd, o] = add_spec_command(
+      app, "pil", "Run the firmware ELF on the simulated ATmega328P wired to the simulated robot", run_pil_command);
   cmd->add_option("--seconds", o->seconds, "simulated time (default 5 s)");
   cmd->add_option("--initial-tilt-deg", o->initial_tilt_deg,
                   "initial tilt of the plant, degrees (held there by hand until the firmware arms)");
@@ -220,9 +219,8 @@ void add_pil_command(CLI::App& app) {
   cmd->add_flag("--stand", o->stand, "body clamped on a stand, wheels free (bench test)");
   cmd->add_option("--csv", o->csv_path, "write one row per millisecond to this file");
   cmd->add_option("--vcd", o->vcd_path, "write a GTKWave trace of the pins to this file");
-  cmd->add_option("--build-dir", o->build_dir, "firmware build folder (default build/avr/<robot>/)");
-  cmd->add_option("--generated", o->generated_dir, "generated controller folder (default generated/<robot>/)");
-  cmd->callback([o] { run_pil_command(*o); });
+  add_firmware_build_dir_option(*cmd, o->build_dir);
+  add_generated_dir_option(*cmd, o->generated_dir);
 }
 
 }  // namespace upright::cli

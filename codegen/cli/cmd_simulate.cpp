@@ -82,9 +82,8 @@ void run(const Options& o) {
 }  // namespace
 
 void add_simulate_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("simulate", "Simulate the nonlinear plant (optionally under LQR) and write a CSV");
-  auto o = std::make_shared<Options>();
-  cmd->add_option("SPEC", o->spec_path, "robot spec (models/<robot>.yaml)")->required();
+  const auto [cmd, o] =
+      add_spec_command(app, "simulate", "Simulate the nonlinear plant (optionally under LQR) and write a CSV", run);
   cmd->add_option("--controller", o->controller, "none or lqr (default lqr)")->check(CLI::IsMember({"none", "lqr"}));
   cmd->add_option("--initial-tilt-deg", o->initial_tilt_deg, "initial tilt, degrees (positive: leaning forward)");
   cmd->add_option("--push-N-s", o->push_N_s, "horizontal push on the body's CoM, N s (forward positive)");
@@ -92,7 +91,6 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--seconds", o->seconds, "simulated time (default 5 s)");
   cmd->add_flag("--ideal-wheel", o->ideal_wheel, "kinematic wheels instead of the spec's motors");
   cmd->add_option("--csv", o->csv_path, "write one row per control instant to this file");
-  cmd->callback([o] { run(*o); });
 }
 
 }  // namespace upright::cli
