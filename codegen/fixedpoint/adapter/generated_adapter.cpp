@@ -3,6 +3,7 @@
 // UPRIGHT_GENERATED_NAMESPACE set to its namespace and generated/<robot>/ on
 // the include path (sil_build.cpp), and loads it through the factory below.
 #include "controller.hpp"
+#include "upright/controller_input_fields.hpp"
 #include "upright/sil.hpp"
 
 namespace upright::fixedpoint {
@@ -16,16 +17,7 @@ class Adapter final : public GeneratedController {
   void reset(int32_t gyro_bias_q8) override { gen::reset(s_, gyro_bias_q8); }
 
   RawOutputs step(const ControllerInputs& in) override {
-    gen::Inputs g;
-    g.accel_x = in.accel_x;
-    g.accel_z = in.accel_z;
-    g.gyro_y = in.gyro_y;
-    g.wheel_counts_left = in.wheel_counts_left;
-    g.wheel_counts_right = in.wheel_counts_right;
-    g.speed_command_mm_s = in.speed_command_mm_s;
-    g.turn_command_dps = in.turn_command_dps;
-    g.command_received = in.command_received;
-    const gen::Outputs o = gen::step(s_, g);
+    const gen::Outputs o = gen::step(s_, with_input_fields_of<gen::Inputs>(in));
     RawOutputs r;
 #if UPRIGHT_GENERATED_DC_MOTOR
     r.duty_left = o.duty_left;

@@ -1,32 +1,12 @@
 #include "upright/pil_vectors.hpp"
 
+#include "upright/controller_input_fields.hpp"
+
 namespace upright::verify {
 
-HarnessInputs harness_inputs(const ControllerInputs& in) {
-  HarnessInputs h;
-  h.accel_x = in.accel_x;
-  h.accel_z = in.accel_z;
-  h.gyro_y = in.gyro_y;
-  h.wheel_counts_left = in.wheel_counts_left;
-  h.wheel_counts_right = in.wheel_counts_right;
-  h.speed_command_mm_s = in.speed_command_mm_s;
-  h.turn_command_dps = in.turn_command_dps;
-  h.command_received = in.command_received;
-  return h;
-}
+HarnessInputs harness_inputs(const ControllerInputs& in) { return with_input_fields_of<HarnessInputs>(in); }
 
-ControllerInputs controller_inputs(const HarnessInputs& h) {
-  ControllerInputs in;
-  in.accel_x = h.accel_x;
-  in.accel_z = h.accel_z;
-  in.gyro_y = h.gyro_y;
-  in.wheel_counts_left = h.wheel_counts_left;
-  in.wheel_counts_right = h.wheel_counts_right;
-  in.speed_command_mm_s = h.speed_command_mm_s;
-  in.turn_command_dps = h.turn_command_dps;
-  in.command_received = h.command_received;
-  return in;
-}
+ControllerInputs controller_inputs(const HarnessInputs& h) { return with_input_fields_of<ControllerInputs>(h); }
 
 HarnessRun harness_run(const fixedpoint::SilRun& run) {
   HarnessRun h;
