@@ -15,6 +15,7 @@ add_compile_options(-Wall -Wextra)
 
 enable_testing()
 include(GoogleTest)
+include(cmake/UprightTesting.cmake)
 
 add_subdirectory(models)
 add_subdirectory(codegen)

@@ -1,4 +1,2 @@
-add_executable(controller_tests test_reference_controller.cpp test_design_file.cpp)
-target_link_libraries(controller_tests PRIVATE upright_controller GTest::gtest_main)
-target_compile_definitions(controller_tests PRIVATE UPRIGHT_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-gtest_discover_tests(controller_tests PROPERTIES LABELS unit)
+upright_gtest(controller_tests LABEL unit SOURCES test_reference_controller.cpp test_design_file.cpp
+  LIBRARIES upright_controller DEFINITIONS UPRIGHT_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
