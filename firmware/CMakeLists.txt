@@ -9,9 +9,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(upright_firmware LANGUAGES CXX ASM)
 
-if(NOT CMAKE_SYSTEM_PROCESSOR STREQUAL "avr")
-  message(FATAL_ERROR "configure this project with -DCMAKE_TOOLCHAIN_FILE=cmake/avr-toolchain.cmake")
-endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/avr_project.cmake)
 foreach(var UPRIGHT_GENERATED_DIR UPRIGHT_CONFIG_DIR UPRIGHT_ACTUATOR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "${var} is not set (run `upright build SPEC`)")
@@ -20,15 +18,6 @@ endforeach()
 if(NOT EXISTS ${UPRIGHT_GENERATED_DIR}/controller.cpp)
   message(FATAL_ERROR "${UPRIGHT_GENERATED_DIR}/controller.cpp missing: run `upright generate SPEC`")
 endif()
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
-
-include(${CMAKE_CURRENT_SOURCE_DIR}/logic_sources.cmake)
-
-set(CMAKE_CXX_STANDARD 14)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS ON)   # -std=gnu++14, avr-gcc 5.4's newest dialect
 
 set(app_sources
   app/main.cpp

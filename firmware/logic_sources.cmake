@@ -9,19 +9,13 @@
 # The host's top-level CMakeLists.txt never add_subdirectory()s firmware/.
 set(UPRIGHT_FIRMWARE_DIR ${CMAKE_CURRENT_LIST_DIR})
 set(UPRIGHT_FIRMWARE_LOGIC_SOURCES
-  ${CMAKE_CURRENT_LIST_DIR}/protocol/msp_parser.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/protocol/msp_encoder.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/protocol/msp_messages.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/protocol/msp_service.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/safety/health_monitor.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/safety/supervisor.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/safety/link_watchdog.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/safety/battery_monitor.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/safety/led_pattern.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/storage/crc16.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/storage/tuned_params.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/motion/step_rate.cpp
+  protocol/msp_parser.cpp protocol/msp_encoder.cpp protocol/msp_messages.cpp protocol/msp_service.cpp
+  safety/health_monitor.cpp safety/supervisor.cpp safety/link_watchdog.cpp safety/battery_monitor.cpp
+  safety/led_pattern.cpp
+  storage/crc16.cpp storage/tuned_params.cpp
+  motion/step_rate.cpp
 )
+list(TRANSFORM UPRIGHT_FIRMWARE_LOGIC_SOURCES PREPEND ${CMAKE_CURRENT_LIST_DIR}/)
 # The flags every firmware translation unit is held to (the AVR build adds
 # -mmcu and -Os through the toolchain file).
 set(UPRIGHT_FIRMWARE_WARNINGS -Wall -Wextra -Werror)

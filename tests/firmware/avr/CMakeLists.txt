@@ -6,18 +6,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(upright_firmware_avr_check LANGUAGES CXX)
 
-if(NOT CMAKE_SYSTEM_PROCESSOR STREQUAL "avr")
-  message(FATAL_ERROR "configure this project with -DCMAKE_TOOLCHAIN_FILE=cmake/avr-toolchain.cmake")
-endif()
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
-
-include(${UPRIGHT_FIRMWARE_DIR}/logic_sources.cmake)
-
-set(CMAKE_CXX_STANDARD 14)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
-set(CMAKE_CXX_EXTENSIONS ON)   # -std=gnu++14, avr-gcc 5.4's newest dialect
+include(${UPRIGHT_FIRMWARE_DIR}/avr_project.cmake)
 
 add_library(upright_firmware_logic_avr STATIC ${UPRIGHT_FIRMWARE_LOGIC_SOURCES})
 target_include_directories(upright_firmware_logic_avr PUBLIC ${UPRIGHT_FIRMWARE_DIR})
