@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "upright/design_file.hpp"
+#include "../common/committed_robot.hpp"
 #include "upright/fixed_point_plan.hpp"
 #include "upright/generate.hpp"
 #include "upright/sha256.hpp"
@@ -14,26 +14,10 @@
 
 namespace upright::fixedpoint::test {
 
-inline std::string repo(const std::string& rel) { return std::string(UPRIGHT_SOURCE_DIR) + "/" + rel; }
-
-struct Robot {
-  RobotSpec spec;
-  CascadeGains gains;
-  ControllerDesign design;
-};
-
-// A spec and a design file by path.
-inline Robot robot_from(const std::string& spec_path, const std::string& design_path) {
-  Robot r;
-  r.spec = load_spec(spec_path);
-  r.gains = read_design_file(design_path).gains;
-  r.design = make_controller_design(r.spec, r.gains);
-  return r;
-}
-
-inline Robot robot(const std::string& name) {
-  return robot_from(repo("models/" + name + ".yaml"), repo("generated/" + name + "/design.yaml"));
-}
+using upright::committed::repo;
+using upright::committed::Robot;
+using upright::committed::robot;
+using upright::committed::robot_from;
 
 // The committed generated code of a robot, through SIL's compile (the one way
 // to generated code on the host).

@@ -3,27 +3,15 @@
 
 #include <string>
 
-#include "upright/design_file.hpp"
+#include "../common/committed_robot.hpp"
 #include "upright/mil.hpp"
-#include "upright/spec_loader.hpp"
 
 namespace upright::verify::test {
 
-inline std::string repo(const std::string& rel) { return std::string(UPRIGHT_SOURCE_DIR) + "/" + rel; }
+using upright::committed::repo;
+using upright::committed::Robot;
 
-struct Robot {
-  RobotSpec spec;
-  CascadeGains gains;
-  ControllerDesign design;
-};
-
-inline Robot seed_robot() {
-  Robot r;
-  r.spec = load_spec(repo("models/seed-robot.yaml"));
-  r.gains = read_design_file(repo("generated/seed-robot/design.yaml")).gains;
-  r.design = make_controller_design(r.spec, r.gains);
-  return r;
-}
+inline Robot seed_robot() { return upright::committed::robot("seed-robot"); }
 
 // Step rates that change at known steps, whatever the inputs: the probe of
 // the delay and pulse tests.
