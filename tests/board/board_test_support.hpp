@@ -4,12 +4,15 @@
 
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "upright/pil_board.hpp"
 #include "upright/spec_loader.hpp"
 
 namespace upright::test {
+
+using Bytes = std::vector<std::uint8_t>;
 
 inline const char* test_firmware() { return UPRIGHT_PIL_TEST_FW; }
 
@@ -32,6 +35,14 @@ inline PilOptions bench_options() {
 
 // Runs whole lock-step windows (1 ms) until `time_s`.
 inline void run_windows_to(PilBoard& board, double time_s) { board.run_until(std::round(time_s * 1e3) * 1e-3); }
+
+// The board run through the test firmware's set-up (its first 2 ms), ready
+// for requests. PilBoard does not move, hence the pointer.
+inline std::unique_ptr<PilBoard> started_board(const RobotSpec& spec, const PilOptions& options = bench_options()) {
+  auto board = std::make_unique<PilBoard>(spec, test_firmware(), options);
+  run_windows_to(*board, 0.002);
+  return board;
+}
 
 // Sends `request` now, runs until `reply_bytes` more bytes came back from
 // the AVR or `timeout_s` of AVR time passed; returns what came back.

@@ -8,28 +8,25 @@
 namespace upright::test {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
-
 TEST(PilBoardLink, BytesRoundTripAtTheSpecsBaud) {
   const RobotSpec spec = seed_spec();
-  PilBoard board(spec, test_firmware(), bench_options());
-  run_windows_to(board, 0.002);
+  const auto board = started_board(spec);
   std::mt19937 engine(7);
   Bytes payload(32);
   for (auto& b : payload) b = static_cast<std::uint8_t>(engine());
   Bytes request{'e', static_cast<std::uint8_t>(payload.size())};
   request.insert(request.end(), payload.begin(), payload.end());
-  EXPECT_EQ(exchange(board, request, payload.size()), payload);
+  EXPECT_EQ(exchange(*board, request, payload.size()), payload);
 
   // Back to back on the wire: one 8N1 frame (10 bits) apart.
-  const auto& rx = board.record().uart_rx;
+  const auto& rx = board->record().uart_rx;
   ASSERT_EQ(rx.size(), request.size());
   const double frame_cycles = 10.0 * spec.mcu.clock_hz / spec.link.baud;
   for (std::size_t i = 1; i < rx.size(); ++i)
     EXPECT_NEAR((rx[i].time_s - rx[i - 1].time_s) * spec.mcu.clock_hz, frame_cycles, 0.5) << i;
   // The firmware's UBRR gives a baud within the 2 % an HC-05 tolerates.
-  EXPECT_NEAR(board.record().counters.firmware_baud / spec.link.baud, 1.0, 0.025);
-  EXPECT_EQ(board.record().counters.uart_rx_fifo_full, 0u);
+  EXPECT_NEAR(board->record().counters.firmware_baud / spec.link.baud, 1.0, 0.025);
+  EXPECT_EQ(board->record().counters.uart_rx_fifo_full, 0u);
 }
 
 TEST(PilBoardLink, MspFramesAreEncodedAndDecoded) {
@@ -62,14 +59,13 @@ TEST(PilBoardLink, MspFramesAreEncodedAndDecoded) {
 }
 
 TEST(PilBoardLink, RepliesFromTheFirmwareAreDecoded) {
-  PilBoard board(seed_spec(), test_firmware(), bench_options());
-  run_windows_to(board, 0.002);
+  const auto board = started_board(seed_spec());
   Bytes frame = msp_request(108, {0x10, 0x00, 0xF0, 0xFF, 0x5A, 0x00});
   frame[2] = '>';  // the echo firmware sends it back as if it were its reply
   Bytes request{'e', static_cast<std::uint8_t>(frame.size())};
   request.insert(request.end(), frame.begin(), frame.end());
-  exchange(board, request, frame.size());
-  const auto& replies = board.record().msp_replies;
+  exchange(*board, request, frame.size());
+  const auto& replies = board->record().msp_replies;
   ASSERT_EQ(replies.size(), 1u);
   EXPECT_EQ(replies[0].command, 108);
   EXPECT_EQ(replies[0].payload, (Bytes{0x10, 0x00, 0xF0, 0xFF, 0x5A, 0x00}));

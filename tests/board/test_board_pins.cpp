@@ -8,20 +8,17 @@
 namespace upright::test {
 namespace {
 
-using Bytes = std::vector<std::uint8_t>;
-
 TEST(PilBoardPins, StepPulsesAtAKnownRateBecomeExactMicrostepCounts) {
   const RobotSpec spec = seed_spec();
-  PilBoard board(spec, test_firmware(), bench_options());
-  run_windows_to(board, 0.002);
+  const auto board = started_board(spec);
   // 300 pulses at 2 kHz with both DIR lines high: both forward (firmware/board/pins.hpp).
-  EXPECT_EQ(exchange(board, {'s', 0x03, 44, 1}, 1, 0.3), (Bytes{'S'}));
-  const std::size_t first_burst_end = board.record().trajectory.size();
+  EXPECT_EQ(exchange(*board, {'s', 0x03, 44, 1}, 1, 0.3), (Bytes{'S'}));
+  const std::size_t first_burst_end = board->record().trajectory.size();
   // Then 100 with both low.
-  EXPECT_EQ(exchange(board, {'s', 0x00, 100, 0}, 1, 0.2), (Bytes{'S'}));
-  run_windows_to(board, board.time_s() + 0.005);
+  EXPECT_EQ(exchange(*board, {'s', 0x00, 100, 0}, 1, 0.2), (Bytes{'S'}));
+  run_windows_to(*board, board->time_s() + 0.005);
 
-  const PilCounters& c = board.record().counters;
+  const PilCounters& c = board->record().counters;
   EXPECT_EQ(c.steps[0].position, 300 - 100);
   EXPECT_EQ(c.steps[1].position, 300 - 100);
   for (const StepCounter& wheel : c.steps) {
@@ -36,7 +33,7 @@ TEST(PilBoardPins, StepPulsesAtAKnownRateBecomeExactMicrostepCounts) {
   EXPECT_GT(c.steps[0].mean_rate_hz(spec.mcu.clock_hz), 1900.0);
 
   // Per window the count moves by the 2 pulses that fit in 1 ms at 2 kHz.
-  const auto& trajectory = board.record().trajectory;
+  const auto& trajectory = board->record().trajectory;
   long largest_jump = 0;
   for (std::size_t k = 1; k < trajectory.size(); ++k)
     largest_jump = std::max(largest_jump, std::labs(trajectory[k].microsteps[0] - trajectory[k - 1].microsteps[0]));
@@ -46,18 +43,17 @@ TEST(PilBoardPins, StepPulsesAtAKnownRateBecomeExactMicrostepCounts) {
   EXPECT_FALSE(trajectory.back().drivers_enabled);
 
   // The plant got the counted positions and its free rotors followed them.
-  EXPECT_EQ(board.plant().commanded_microsteps(0), 200);
-  EXPECT_EQ(board.plant().commanded_microsteps(1), 200);
-  EXPECT_NEAR(board.plant().actual_microsteps(0), 200, spec.actuator.stepper_driver.microsteps);
-  EXPECT_NEAR(board.plant().actual_microsteps(1), 200, spec.actuator.stepper_driver.microsteps);
+  EXPECT_EQ(board->plant().commanded_microsteps(0), 200);
+  EXPECT_EQ(board->plant().commanded_microsteps(1), 200);
+  EXPECT_NEAR(board->plant().actual_microsteps(0), 200, spec.actuator.stepper_driver.microsteps);
+  EXPECT_NEAR(board->plant().actual_microsteps(1), 200, spec.actuator.stepper_driver.microsteps);
 }
 
 TEST(PilBoardPins, StepRateFromEdgeTimeStampsIsExact) {
   const RobotSpec spec = seed_spec();
-  PilBoard board(spec, test_firmware(), bench_options());
-  run_windows_to(board, 0.002);
-  EXPECT_EQ(exchange(board, {'s', 0x01, 200, 0}, 1, 0.2), (Bytes{'S'}));
-  const StepCounter& left = board.record().counters.steps[0];
+  const auto board = started_board(spec);
+  EXPECT_EQ(exchange(*board, {'s', 0x01, 200, 0}, 1, 0.2), (Bytes{'S'}));
+  const StepCounter& left = board->record().counters.steps[0];
   EXPECT_EQ(left.rising_edges, 200u);
   // Timer-driven: 8000 cycles apart, up to the interrupt latency jitter.
   EXPECT_NEAR(static_cast<double>(left.last_edge_cycle - left.first_edge_cycle), 199.0 * 8000.0, 4.0);
@@ -65,10 +61,9 @@ TEST(PilBoardPins, StepRateFromEdgeTimeStampsIsExact) {
 }
 
 TEST(PilBoardPins, DebugPinPulseWidthInCycles) {
-  PilBoard board(seed_spec(), test_firmware(), bench_options());
-  run_windows_to(board, 0.002);
-  EXPECT_EQ(exchange(board, {'p'}, 1), (Bytes{'p'}));
-  const DebugPinStats& d = board.record().counters.debug_pin;
+  const auto board = started_board(seed_spec());
+  EXPECT_EQ(exchange(*board, {'p'}, 1), (Bytes{'p'}));
+  const DebugPinStats& d = board->record().counters.debug_pin;
   EXPECT_EQ(d.pulses, 1u);
   // _delay_loop_2(400): 4 cycles per iteration, plus the port writes around it.
   EXPECT_GE(d.min_high_cycles, 1600u);
@@ -78,9 +73,8 @@ TEST(PilBoardPins, DebugPinPulseWidthInCycles) {
 std::uint16_t adc_reading(const RobotSpec& spec, double battery_V) {
   PilOptions options = bench_options();
   options.battery_V = battery_V;
-  PilBoard board(spec, test_firmware(), options);
-  run_windows_to(board, 0.002);
-  const Bytes reply = exchange(board, {'a'}, 3);
+  const auto board = started_board(spec, options);
+  const Bytes reply = exchange(*board, {'a'}, 3);
   EXPECT_EQ(reply.size(), 3u);
   if (reply.size() != 3) return 0;
   EXPECT_EQ(reply[0], 'a');
