@@ -57,23 +57,23 @@ TEST(Plan, BudgetsMeetIssueGoals) {
   EXPECT_LE(q.signal("duty_left").error, 0.001);
 }
 
+// The analysis refuses the robot's design with an error that names `signal`.
+void expect_missed_budget_of(const test::Robot& r, const std::string& signal) {
+  try {
+    analyse(r.spec, r.design);
+    FAIL() << "expected FixedPointError";
+  } catch (const FixedPointError& e) {
+    EXPECT_NE(std::string(e.what()).find(signal), std::string::npos) << e.what();
+  }
+}
+
 TEST(Plan, MissedBudgetNamesTheSignal) {
   auto r = test::robot("seed-robot");
   r.spec.fixed_point.step_rate_error_budget_hz = 1e-3;
-  try {
-    analyse(r.spec, r.design);
-    FAIL() << "expected FixedPointError";
-  } catch (const FixedPointError& e) {
-    EXPECT_NE(std::string(e.what()).find("step_rate_left"), std::string::npos) << e.what();
-  }
+  expect_missed_budget_of(r, "step_rate_left");
   r = test::robot("seed-robot");
   r.spec.fixed_point.tilt_error_budget_rad = 1e-6;
-  try {
-    analyse(r.spec, r.design);
-    FAIL() << "expected FixedPointError";
-  } catch (const FixedPointError& e) {
-    EXPECT_NE(std::string(e.what()).find("tilt"), std::string::npos) << e.what();
-  }
+  expect_missed_budget_of(r, "tilt");
 }
 
 TEST(Plan, SaturationSitesAreTheClampsOfTheGraph) {

@@ -40,28 +40,26 @@ TEST(ClosedLoop, StepperLqrRidesOutAPush) {
   EXPECT_LT(summary.final_abs_tilt_rad, 0.5 * test::kDeg);
 }
 
-TEST(ClosedLoop, IdealWheelLqrRecoversFromTenDegrees) {
-  const RobotSpec spec = test::seed_spec();
-  const LqrController lqr(spec, WheelDrive::ideal);
+// LQR designed for and acting through `drive`, 3 s from ten degrees.
+RunSummary lqr_from_ten_degrees(const RobotSpec& spec, WheelDrive drive) {
+  const LqrController lqr(spec, drive);
   PlantOptions options;
-  options.drive = WheelDrive::ideal;
+  options.drive = drive;
   Plant plant(spec, options);
   RunSettings settings;
   settings.seconds = 3;
   settings.initial_tilt_rad = 10 * test::kDeg;
-  const RunSummary summary = run_closed_loop(plant, &lqr, settings);
+  return run_closed_loop(plant, &lqr, settings);
+}
+
+TEST(ClosedLoop, IdealWheelLqrRecoversFromTenDegrees) {
+  const RunSummary summary = lqr_from_ten_degrees(test::seed_spec(), WheelDrive::ideal);
   EXPECT_FALSE(summary.fallen);
   EXPECT_LT(summary.final_abs_tilt_rad, 0.5 * test::kDeg);
 }
 
 TEST(ClosedLoop, DcMotorLqrRecoversFromTenDegrees) {
-  const RobotSpec spec = test::dc_spec();
-  const LqrController lqr(spec, WheelDrive::actuator);
-  Plant plant(spec);
-  RunSettings settings;
-  settings.seconds = 3;
-  settings.initial_tilt_rad = 10 * test::kDeg;
-  const RunSummary summary = run_closed_loop(plant, &lqr, settings);
+  const RunSummary summary = lqr_from_ten_degrees(test::dc_spec(), WheelDrive::actuator);
   EXPECT_FALSE(summary.fallen);
   EXPECT_LT(summary.final_abs_tilt_rad, 0.5 * test::kDeg);
 }
