@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "test_support.hpp"
+#include "upright/file_io.hpp"
 
 namespace {
 
@@ -23,13 +24,6 @@ GenerationInfo info() {
   i.design_file = "design.yaml";
   i.design_sha256 = "0";
   return i;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 fs::path scratch(const std::string& name) {
@@ -56,7 +50,7 @@ TEST(Generate, WritesKeepsOtherFilesAndReportsStaleOnes) {
   EXPECT_EQ(stale_files(out.string(), g.files).size(), 4u);
   write_generated(out.string(), g.files);
   EXPECT_TRUE(stale_files(out.string(), g.files).empty());
-  EXPECT_EQ(read(out / "design.yaml"), "kept");
+  EXPECT_EQ(read_file(out / "design.yaml"), "kept");
   std::ofstream(out / "params.hpp", std::ios::app) << "// edited\n";
   const auto stale = stale_files(out.string(), g.files);
   ASSERT_EQ(stale.size(), 1u);
@@ -82,7 +76,7 @@ TEST(Generate, FailureLeavesTheOldFiles) {
   const Generation g = generate(r.spec, r.gains, info());
   const fs::path out = scratch("atomic");
   write_generated(out.string(), g.files);
-  const std::string before = read(out / "controller.cpp");
+  const std::string before = read_file(out / "controller.cpp");
   // A missing template fails before anything is written.
   GenerationInfo bad = info();
   bad.templates_dir = (out / "no-templates").string();
@@ -91,7 +85,7 @@ TEST(Generate, FailureLeavesTheOldFiles) {
   RobotSpec tight = r.spec;
   tight.fixed_point.step_rate_error_budget_hz = 1e-4;
   EXPECT_THROW(generate(tight, r.gains, info()), FixedPointError);
-  EXPECT_EQ(read(out / "controller.cpp"), before);
+  EXPECT_EQ(read_file(out / "controller.cpp"), before);
   EXPECT_FALSE(fs::exists(out.parent_path() / ".atomic.new"));
 }
 
@@ -100,7 +94,7 @@ TEST(Generate, CommittedOutputIsFresh) {
     const auto r = test::robot(name);
     GenerationInfo i = info();
     i.tool_version = UPRIGHT_VERSION_STRING;
-    i.design_sha256 = sha256_hex(read(test::repo(std::string("generated/") + name + "/design.yaml")));
+    i.design_sha256 = sha256_hex(read_file(test::repo(std::string("generated/") + name + "/design.yaml")));
     const Generation g = generate(r.spec, r.gains, i);
     EXPECT_TRUE(stale_files(test::repo(std::string("generated/") + name), g.files).empty())
         << name << ": run upright generate models/" << name << ".yaml";
@@ -116,7 +110,7 @@ TEST(Generate, SourcesUseOnlyStdintAndNoFloatingPoint) {
       paths.push_back(std::string("generated/") + name + "/" + file);
   for (const std::string& file : static_file_names()) paths.push_back("templates/static/" + file);
   for (const std::string& file : paths) {
-    const std::string text = read(test::repo(file));
+    const std::string text = read_file(test::repo(file));
     std::string code;  // without // comments
     std::istringstream lines(text);
     for (std::string line; std::getline(lines, line);) code += line.substr(0, line.find("//")) + "\n";

@@ -21,14 +21,25 @@ fixedpoint::GeneratedLibrary committed_library(const std::string& robot) {
   return fixedpoint::GeneratedLibrary::load(test::repo("generated/" + robot), robot);
 }
 
+// The scenario in MIL under the reference controller and under the
+// robot's committed generated code.
+struct MilAndSil {
+  MilRun mil, sil;
+};
+
+MilAndSil mil_and_sil(const test::Robot& r, const Scenario& sc) {
+  ReferenceLoopController reference(r.design);
+  MilAndSil runs;
+  runs.mil = run_mil(r.spec, sc, reference);
+  const auto sil_controller = sil_controller_factory(r.spec, r.design, committed_library(r.spec.name))();
+  runs.sil = run_mil(r.spec, sc, *sil_controller);
+  return runs;
+}
+
 TEST(SilClosedLoop, TiltWithinToleranceOfMil) {
   const auto r = test::seed_robot();
-  const Scenario& sc = scenario_named(r.spec, "initial_tilt_10deg");
-  ReferenceLoopController reference(r.design);
-  const MilRun mil = run_mil(r.spec, sc, reference);
+  const auto [mil, sil] = mil_and_sil(r, scenario_named(r.spec, "initial_tilt_10deg"));
   ASSERT_FALSE(mil.metrics.fell) << "the committed design falls in MIL at " << mil.metrics.fell_at_s << " s";
-  const auto sil_controller = sil_controller_factory(r.spec, r.design, committed_library(r.spec.name))();
-  const MilRun sil = run_mil(r.spec, sc, *sil_controller);
   for (const RequirementCheck& check : check_requirements(sil.metrics, r.spec))
     EXPECT_TRUE(check.passed) << check.name << ": " << check.text;
   const TiltComparison c = compare_tilt(mil, sil);
@@ -47,10 +58,7 @@ TEST(SilClosedLoop, TracksMilOverTheFirstTenthsOfASecond) {
   const auto r = test::seed_robot();
   Scenario sc = scenario_named(r.spec, "initial_tilt_10deg");
   sc.duration_s = 0.3;
-  ReferenceLoopController reference(r.design);
-  const MilRun mil = run_mil(r.spec, sc, reference);
-  const auto sil_controller = sil_controller_factory(r.spec, r.design, committed_library(r.spec.name))();
-  const MilRun sil = run_mil(r.spec, sc, *sil_controller);
+  const auto [mil, sil] = mil_and_sil(r, sc);
   const TiltComparison c = compare_tilt(mil, sil);
   std::cout << "first 0.3 s: max |tilt SIL - MIL| " << degrees_from_radians(c.max_difference_rad) << " deg at " << c.at_s << " s\n";
   EXPECT_TRUE(c.same_length);
