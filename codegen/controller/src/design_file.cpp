@@ -16,19 +16,53 @@ std::string number(double v) { return fmt::format("{}", v); }
 
 void emit(YAML::Emitter& out, const char* key, double v) { out << YAML::Key << key << YAML::Value << number(v); }
 
+// A number of the file: its key, where it lives in `Record`, and the
+// bounds it is read with. The tables below give the keys' order in the file.
+template <class Record>
+struct NumberField {
+  const char* key;
+  double Record::*member;
+  yaml::Bounds bounds;
+};
+
+const NumberField<CascadeGains> kGainFields[] = {
+    {"filter_time_constant_s", &CascadeGains::filter_time_constant_s, yaml::Bounds::positive()},
+    {"rate_lowpass_hz", &CascadeGains::rate_lowpass_hz, yaml::Bounds::positive()},
+    {"speed_kp", &CascadeGains::speed_kp, {}},
+    {"speed_ki", &CascadeGains::speed_ki, {}},
+    {"angle_kp", &CascadeGains::angle_kp, {}},
+    {"angle_ki", &CascadeGains::angle_ki, {}},
+    {"angle_kd", &CascadeGains::angle_kd, {}},
+    {"wheel_speed_lowpass_hz", &CascadeGains::wheel_speed_lowpass_hz, yaml::Bounds::positive()},
+    {"motor_kp", &CascadeGains::motor_kp, {}},
+    {"motor_ki", &CascadeGains::motor_ki, {}},
+    {"motor_kd", &CascadeGains::motor_kd, {}},
+};
+
+// After the scenario's and the corner's names.
+const NumberField<ScenarioMetrics> kScenarioMetricFields[] = {
+    {"settling_time_s", &ScenarioMetrics::settling_time_s, {}},
+    {"overshoot_fraction", &ScenarioMetrics::overshoot_fraction, {}},
+    {"peak_tilt_rad", &ScenarioMetrics::peak_tilt_rad, {}},
+    {"peak_step_rate_hz", &ScenarioMetrics::peak_step_rate_hz, {}},
+    {"peak_wheel_accel_rad_s2", &ScenarioMetrics::peak_wheel_accel_rad_s2, {}},
+    {"peak_torque_fraction", &ScenarioMetrics::peak_torque_fraction, {}},
+};
+
+template <class Record, std::size_t count>
+void emit_fields(YAML::Emitter& out, const NumberField<Record> (&fields)[count], const Record& record) {
+  for (const NumberField<Record>& f : fields) emit(out, f.key, record.*f.member);
+}
+
+template <class Record, std::size_t count>
+void read_fields(yaml::Mapping& m, const NumberField<Record> (&fields)[count], Record& record) {
+  const yaml::Unit si{1.0};
+  for (const NumberField<Record>& f : fields) record.*f.member = m.number(f.key, si, f.bounds);
+}
+
 void emit_gains(YAML::Emitter& out, const CascadeGains& g) {
   out << YAML::Key << "gains" << YAML::Value << YAML::BeginMap;
-  emit(out, "filter_time_constant_s", g.filter_time_constant_s);
-  emit(out, "rate_lowpass_hz", g.rate_lowpass_hz);
-  emit(out, "speed_kp", g.speed_kp);
-  emit(out, "speed_ki", g.speed_ki);
-  emit(out, "angle_kp", g.angle_kp);
-  emit(out, "angle_ki", g.angle_ki);
-  emit(out, "angle_kd", g.angle_kd);
-  emit(out, "wheel_speed_lowpass_hz", g.wheel_speed_lowpass_hz);
-  emit(out, "motor_kp", g.motor_kp);
-  emit(out, "motor_ki", g.motor_ki);
-  emit(out, "motor_kd", g.motor_kd);
+  emit_fields(out, kGainFields, g);
   out << YAML::EndMap;
 }
 
@@ -39,12 +73,7 @@ void emit_metrics(YAML::Emitter& out, const TuneMetrics& m) {
     out << YAML::BeginMap;
     out << YAML::Key << "scenario" << YAML::Value << s.scenario;
     out << YAML::Key << "corner" << YAML::Value << s.corner;
-    emit(out, "settling_time_s", s.settling_time_s);
-    emit(out, "overshoot_fraction", s.overshoot_fraction);
-    emit(out, "peak_tilt_rad", s.peak_tilt_rad);
-    emit(out, "peak_step_rate_hz", s.peak_step_rate_hz);
-    emit(out, "peak_wheel_accel_rad_s2", s.peak_wheel_accel_rad_s2);
-    emit(out, "peak_torque_fraction", s.peak_torque_fraction);
+    emit_fields(out, kScenarioMetricFields, s);
     out << YAML::EndMap;
   }
   out << YAML::EndSeq;
@@ -64,19 +93,8 @@ void emit_metrics(YAML::Emitter& out, const TuneMetrics& m) {
 }
 
 CascadeGains read_gains(yaml::Mapping m) {
-  const yaml::Unit si{1.0};
   CascadeGains g;
-  g.filter_time_constant_s = m.number("filter_time_constant_s", si, yaml::Bounds::positive());
-  g.rate_lowpass_hz = m.number("rate_lowpass_hz", si, yaml::Bounds::positive());
-  g.speed_kp = m.number("speed_kp", si);
-  g.speed_ki = m.number("speed_ki", si);
-  g.angle_kp = m.number("angle_kp", si);
-  g.angle_ki = m.number("angle_ki", si);
-  g.angle_kd = m.number("angle_kd", si);
-  g.wheel_speed_lowpass_hz = m.number("wheel_speed_lowpass_hz", si, yaml::Bounds::positive());
-  g.motor_kp = m.number("motor_kp", si);
-  g.motor_ki = m.number("motor_ki", si);
-  g.motor_kd = m.number("motor_kd", si);
+  read_fields(m, kGainFields, g);
   return g;
 }
 
@@ -87,12 +105,7 @@ TuneMetrics read_metrics(yaml::Mapping m) {
     ScenarioMetrics x;
     x.scenario = s.text("scenario");
     x.corner = s.text("corner");
-    x.settling_time_s = s.number("settling_time_s", si);
-    x.overshoot_fraction = s.number("overshoot_fraction", si);
-    x.peak_tilt_rad = s.number("peak_tilt_rad", si);
-    x.peak_step_rate_hz = s.number("peak_step_rate_hz", si);
-    x.peak_wheel_accel_rad_s2 = s.number("peak_wheel_accel_rad_s2", si);
-    x.peak_torque_fraction = s.number("peak_torque_fraction", si);
+    read_fields(s, kScenarioMetricFields, x);
     t.nominal.push_back(x);
   }
   t.worst_settling_time_s = m.number("worst_settling_time_s", si);
