@@ -5,7 +5,8 @@
 add_library(upright_avr_build
   src/firmware_config.cpp
   src/avr_budget.cpp
-  src/firmware_build.cpp)
+  src/firmware_build.cpp
+  src/verification_stamp.cpp)
 target_include_directories(upright_avr_build PUBLIC include)
 target_link_libraries(upright_avr_build PUBLIC upright_spec PRIVATE upright_fixedpoint upright_mustache fmt::fmt)
 target_compile_definitions(upright_avr_build PRIVATE UPRIGHT_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware"

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -29,6 +30,7 @@
 #include "upright/design_file.hpp"
 #include "upright/fault_matrix.hpp"
 #include "upright/firmware_build.hpp"
+#include "upright/verification_stamp.hpp"
 #include "upright/pil_observations.hpp"
 #include "upright/report_collect.hpp"
 #include "upright/scenarios.hpp"
@@ -76,6 +78,7 @@ class Pipeline {
   void build_stage();
   void pil_stage();
   void faults_stage();
+  void stamp_the_hex();
   void write_report();
   const fixedpoint::GeneratedLibrary& sil_library();
   double arming_estimate_s() const;
@@ -162,6 +165,7 @@ void Pipeline::run() {
   run_stage(Stage::build, {Stage::generate}, [&] { build_stage(); });
   run_stage(Stage::verify_pil, {Stage::build}, [&] { pil_stage(); });
   run_stage(Stage::fault_matrix, {Stage::build}, [&] { faults_stage(); });
+  stamp_the_hex();
   run_stage(Stage::report, {}, [&] { write_report(); });
   if (first_failure_) throw *first_failure_;
   std::cout << fmt::format("upright all: {} passes every stage; report {}\n", spec_.name, report_path());
@@ -326,6 +330,20 @@ void Pipeline::faults_stage() {
   report::add_faults(outcomes, data_);
   record(Stage::fault_matrix).detail = fmt::format("{} of {} cases pass", outcomes.size() - failed, outcomes.size());
   if (failed > 0) throw Exit{1, fmt::format("{} of {} fault cases fail (report: fault matrix)", failed, outcomes.size())};
+}
+
+// The HEX may be flashed as verified once every stage a flash needs passed on it.
+void Pipeline::stamp_the_hex() {
+  avr::VerificationStamp stamp;
+  stamp.tool_version = UPRIGHT_VERSION;
+  stamp.robot = spec_.name;
+  for (const report::Stage& s : data_.stages)
+    if (s.status == "passed") stamp.stages_passed.push_back(s.name);
+  for (const std::string& needed : avr::stages_a_flash_needs())
+    if (std::find(stamp.stages_passed.begin(), stamp.stages_passed.end(), needed) == stamp.stages_passed.end()) return;
+  stamp.files = avr::stamped_files(spec_, design_path_, out_dir_, firmware_.hex);
+  avr::write_stamp(stamp, firmware_.hex);
+  progress("stamped " + avr::stamp_path(firmware_.hex).string() + ": `upright flash` may write this HEX");
 }
 
 void Pipeline::write_report() {

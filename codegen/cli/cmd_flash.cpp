@@ -1,12 +1,16 @@
 // upright flash SPEC --port PORT [--baud 57600|115200] [--programmer arduino]
-//                    [--hex FILE] [--build-dir DIR] [--dry-run]
+//                    [--hex FILE] [--build-dir DIR] [--dry-run] [--unverified]
 //
 // Writes the robot's firmware HEX through its bootloader with avrdude, which
 // reads it back and verifies it. The default baud, 57600, is that of the
 // 2 KB ATmegaBOOT bootloader the specs reserve (older Nanos); optiboot
-// Nanos take 115200. Builds the firmware first when the HEX is missing.
-// Exit 2 for a missing port or a failing avrdude.
+// Nanos take 115200. Only a HEX that `upright all` verified against the
+// spec, design and generated sources as they are now is written
+// (upright/verification_stamp.hpp): exit 1 naming what does not match,
+// unless --unverified, which warns (and builds the firmware first when the
+// HEX is missing). Exit 2 for a missing port or a failing avrdude.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cctype>
@@ -18,6 +22,7 @@
 #include "upright/firmware_build.hpp"
 #include "upright/run_command.hpp"
 #include "upright/spec_loader.hpp"
+#include "upright/verification_stamp.hpp"
 
 namespace upright::cli {
 
@@ -29,12 +34,27 @@ struct FlashOptions {
   std::string spec_path, port, programmer = "arduino", hex, build_dir, avrdude = "avrdude";
   int baud = 57600;
   bool dry_run = false;
+  bool unverified = false;
 };
 
 std::string avrdude_part(const std::string& mcu_model) {
   std::string part = mcu_model;
   std::transform(part.begin(), part.end(), part.begin(), [](unsigned char c) { return std::tolower(c); });
   return part;  // "ATmega328P" -> "atmega328p", avrdude's part name
+}
+
+// A HEX without a stamp matching the files as they are now is refused, or
+// with --unverified written after a warning.
+void refuse_unverified(const RobotSpec& spec, const avr::FirmwareFolders& folders, const std::string& hex,
+                       bool unverified) {
+  const std::vector<std::string> reasons = avr::flash_refusals(
+      avr::stamped_files(spec, folders.generated_dir / "design.yaml", folders.generated_dir, hex), hex);
+  if (reasons.empty()) return;
+  const std::string why = fmt::format("{}", fmt::join(reasons, "\n  "));
+  if (!unverified)
+    throw Exit{1, fmt::format("upright flash: {} is not verified for {}:\n  {}\n(pass --unverified to write it anyway)",
+                              hex, spec.name, why)};
+  std::cerr << fmt::format("upright flash: warning: writing an unverified HEX:\n  {}\n", why);
 }
 
 void run_flash(const FlashOptions& o) {
@@ -47,6 +67,7 @@ void run_flash(const FlashOptions& o) {
   const std::string command =
       fmt::format("{} -p {} -c {} -P {} -b {} -D -U flash:w:{}:i", shell_quote(o.avrdude), avrdude_part(spec.mcu.model),
                   shell_quote(o.programmer), shell_quote(o.port), o.baud, shell_quote(hex));
+  refuse_unverified(spec, folders, hex, o.unverified);
   if (o.dry_run) {
     std::cout << command << "\n";
     return;
@@ -80,7 +101,9 @@ void add_flash_command(CLI::App& app) {
   cmd->add_option("--hex", o->hex, "HEX file to write (default: the one `upright build` makes)");
   add_firmware_build_dir_option(*cmd, o->build_dir);
   cmd->add_option("--avrdude", o->avrdude, "avrdude program");
-  cmd->add_flag("--dry-run", o->dry_run, "print the avrdude command and do nothing");
+  cmd->add_flag("--dry-run", o->dry_run, "check the HEX's verification, print the avrdude command and do nothing");
+  cmd->add_flag("--unverified", o->unverified,
+                "write a HEX that `upright all` has not verified for the spec as it is now (warns)");
 }
 
 }  // namespace upright::cli

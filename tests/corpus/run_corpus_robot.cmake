@@ -1,6 +1,7 @@
 # One corpus robot from its spec alone: `upright all SPEC` passes every stage,
 # or its tune exits 1 with an achievable copy and `upright all` passes every
-# stage on the copy. Outputs go to OUT (the build folder), never the repository.
+# stage on the copy, which stamps its HEX as verified. Outputs go to OUT (the
+# build folder), never the repository.
 function(upright_all spec stage_out)
   get_filename_component(name ${spec} NAME_WE)
   execute_process(COMMAND ${UPRIGHT} all ${spec} --generated ${OUT}/generated --build-dir ${OUT}/avr-${name}
@@ -9,6 +10,10 @@ function(upright_all spec stage_out)
   string(REGEX MATCHALL "upright all: \\[[0-9]/[0-9]\\][^\n]*(passed|FAILED|skipped|not run)[^\n]*" stages "${err}")
   string(REPLACE ";" "\n" stages "${stages}")
   message(STATUS "upright all ${spec}: exit ${status}\n${stages}")
+  set(stamp ${OUT}/avr-${name}/cmake/upright_firmware.hex.verified.yaml)
+  if(status EQUAL 0 AND NOT EXISTS ${stamp})
+    message(FATAL_ERROR "${spec}: every stage passed and `upright all` left no verification stamp ${stamp}")
+  endif()
   set(${stage_out} "${status}" PARENT_SCOPE)
   set(last_stderr "${err}" PARENT_SCOPE)
 endfunction()

@@ -1,6 +1,7 @@
 // Flashes the seed robot's firmware through avrdude into a simulated Arduino
 // (simavr running Debian's ATmegaBOOT bootloader, UART on a pty) with
-// `upright flash`, and checks that avrdude verified what it wrote.
+// `upright flash`, and checks that avrdude verified what it wrote; a HEX
+// without a verification stamp is refused first.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -11,6 +12,8 @@
 #include <string>
 
 #include "../build/build_test_support.hpp"
+#include "upright/spec_loader.hpp"
+#include "upright/verification_stamp.hpp"
 
 namespace upright::test {
 namespace {
@@ -57,6 +60,19 @@ TEST(SimulatedFlash, AvrdudeWritesAndVerifiesTheFirmware) {
   ASSERT_EQ(built.status, 0) << built.output;
   const std::string hex = build_dir("seed-robot") + "/cmake/upright_firmware.hex";
 
+  // Unstamped, the HEX is refused; stamped as `upright all` stamps it, written.
+  const std::string spec_path = std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml";
+  std::filesystem::remove(avr::stamp_path(hex));
+  const CommandRun refused = run(std::string(UPRIGHT_EXE) + " flash " + spec_path + " --port /dev/ttyUSB0 --dry-run --hex " + hex);
+  EXPECT_EQ(refused.status, 1) << refused.output;
+  EXPECT_NE(refused.output.find("has no verification stamp"), std::string::npos) << refused.output;
+  const std::filesystem::path generated = std::string(UPRIGHT_GENERATED_DIR) + "/seed-robot";
+  avr::VerificationStamp stamp;
+  stamp.robot = "seed-robot";
+  stamp.stages_passed = avr::stages_a_flash_needs();
+  stamp.files = avr::stamped_files(load_spec(spec_path), generated / "design.yaml", generated, hex);
+  avr::write_stamp(stamp, hex);
+
   Simulator sim(bootloader);
   ASSERT_FALSE(sim.pty.empty()) << "the simulator printed no pty";
   // `timeout` bounds the test should avrdude hang on the pty.
@@ -65,6 +81,7 @@ TEST(SimulatedFlash, AvrdudeWritesAndVerifiesTheFirmware) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("bytes of flash verified"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("written and verified"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("unverified"), std::string::npos) << r.output;
 }
 
 }  // namespace
