@@ -68,10 +68,14 @@ TuneResult checked_tune(const RobotSpec& spec, const TuneOptions& options, Plant
   return r;
 }
 
+// A copy is checked in MIL at most: SIL's runs would take the analysis past
+// a minute on half the corpus (nema14-halfstep 59.5 -> 65.9 s, mini-n20
+// 54.3 -> 72.6 s), and `upright tune` (or `all`) of the copy checks its
+// design in SIL before it writes it.
 AchievableOptions achievable_options(std::ostream* progress, PlantCheckLevel level) {
   AchievableOptions o;
   o.progress = progress;
-  o.check_on_plant = plant_check_at(level, progress);
+  o.check_on_plant = plant_check_at(level == PlantCheckLevel::sil ? PlantCheckLevel::mil : level, progress);
   return o;
 }
 

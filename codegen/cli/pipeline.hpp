@@ -30,7 +30,8 @@ inline std::map<std::string, PlantCheckLevel> plant_check_levels() {
 TuneResult checked_tune(const RobotSpec& spec, const TuneOptions& options, PlantCheckLevel level);
 
 // cmd_tune.cpp: the achievable-values analysis as `upright tune` runs it
-// after a failed tune (each relaxed copy checked on the plant at `level`).
+// after a failed tune (each relaxed copy checked on the plant at `level`, in
+// MIL at most).
 AchievableOptions achievable_options(std::ostream* progress, PlantCheckLevel level);
 
 // cmd_generate.cpp: fixedpoint::generate_from_design, its failures as

@@ -36,7 +36,7 @@ std::string find_achievable_values(const RobotSpec& spec, const std::string& spe
   const std::string path = (generated_root / spec.name / "achievable.yaml").string();
   std::string header = fmt::format("# upright tune {}: the requirements cannot all be met; this copy relaxes\n"
                                    "# them to what the tuner reaches ({}).\n#\n",
-                                   spec_path, a.copy_feasible ? "its tune and the plant check meet every requirement" : "it still fails");
+                                   spec_path, a.copy_feasible ? "its tune and MIL meet every requirement" : "it still fails");
   std::istringstream lines(a.table());
   for (std::string line; std::getline(lines, line);) header += "# " + line + "\n";
   write_file_atomically(path, header + "\n" + a.spec_text);
