@@ -42,7 +42,7 @@ PlantMeasurement summarise(const std::vector<VerifiedRun>& runs, PlantLevel leve
   m.passed = all_passed(runs);
   for (const VerifiedRun& v : runs) {
     const MilMetrics& r = v.run.metrics;
-    m.worst_settling_s = std::max(m.worst_settling_s, r.settled ? r.settling_time_s : r.settling_time_s + 1e9);
+    m.worst_settling_s = std::max(m.worst_settling_s, r.settling_time_s);
     m.worst_overshoot_fraction = std::max(m.worst_overshoot_fraction, r.overshoot_fraction);
     m.worst_torque_fraction = std::max(m.worst_torque_fraction, r.peak_torque_fraction);
     for (const RequirementCheck& c : v.checks) {
