@@ -36,7 +36,7 @@ void print_tune_result(const RobotSpec& spec, const TuneResult& r) {
              m.noise_rms_step_rate_hz);
   fmt::print("  {} Ipopt iterations in {:.2f} s\n", m.iterations, m.tuning_time_s);
   const TuneTargets& t = r.targets;
-  if (t.settling_fraction != 1 || t.overshoot_fraction != 1 || t.torque_fraction != 1 || t.wheel_speed_fraction != 1)
+  if (t != TuneTargets{})
     fmt::print("  tuned to tighter targets than the spec's: settling {:.0f}%, overshoot {:.0f}%, torque {:.0f}%, "
                "wheel rate {:.0f}%\n",
                100 * t.settling_fraction, 100 * t.overshoot_fraction, 100 * t.torque_fraction,

@@ -8,15 +8,22 @@
 
 namespace upright::fixedpoint {
 
-Generation generate_from_design(const RobotSpec& spec, const std::string& design_path, const std::string& templates_dir,
-                                const std::string& tool_version) {
-  const DesignFile design = read_design_file(design_path);
+GenerationInfo design_generation_info(const std::string& design_file_name, const std::string& design_bytes,
+                                      const std::string& templates_dir, const std::string& tool_version) {
   GenerationInfo info;
   info.tool_version = tool_version;
   info.templates_dir = templates_dir;
-  info.design_file = std::filesystem::path(design_path).filename().string();
-  info.design_sha256 = sha256_hex(read_file(design_path));
-  return generate(spec, design.gains, info);
+  info.design_file = design_file_name;
+  info.design_sha256 = sha256_hex(design_bytes);
+  return info;
+}
+
+Generation generate_from_design(const RobotSpec& spec, const std::string& design_path, const std::string& templates_dir,
+                                const std::string& tool_version) {
+  const DesignFile design = read_design_file(design_path);
+  return generate(spec, design.gains,
+                  design_generation_info(std::filesystem::path(design_path).filename().string(), read_file(design_path),
+                                         templates_dir, tool_version));
 }
 
 }  // namespace upright::fixedpoint

@@ -63,9 +63,7 @@ TuneTargets tightened_targets(const TuneResult& tuned, const PlantMeasurement& m
     t.torque_fraction = std::min(t.torque_fraction, was.torque_fraction * linear_use(tuned, "torque") * kRetuneMargin * kRetuneMargin);
     t.wheel_speed_fraction = std::min(t.wheel_speed_fraction, was.wheel_speed_fraction * linear_use(tuned, "wheel_speed") * kRetuneMargin);
   }
-  const bool unchanged = t.settling_fraction == was.settling_fraction && t.overshoot_fraction == was.overshoot_fraction &&
-                         t.torque_fraction == was.torque_fraction && t.wheel_speed_fraction == was.wheel_speed_fraction;
-  if (unchanged || m.missed_sil_tolerance)
+  if (t == was || m.missed_sil_tolerance)
     t.overshoot_fraction =
         std::min(t.overshoot_fraction, std::max(kLeastTargetFraction, was.overshoot_fraction * linear_use(tuned, "overshoot") *
                                                                           kQuantisedOvershootFraction));

@@ -6,8 +6,7 @@
 #include <optional>
 
 #include "upright/design_file.hpp"
-#include "upright/generate.hpp"
-#include "upright/sha256.hpp"
+#include "upright/generate_from_design.hpp"
 #include "upright/sil_build.hpp"
 #include "upright/sil_closed_loop.hpp"
 #include "upright/tune_outputs.hpp"
@@ -28,12 +27,9 @@ void add_failures(PlantMeasurement& m, const VerifiedRun& v) {
 
 fixedpoint::Generation tuned_generation(const RobotSpec& spec, const TuneResult& tuned, const GenerationSource& source) {
   const std::string design_text = design_file_yaml(tuned_design_file(spec, tuned, source.tool_version));
-  fixedpoint::GenerationInfo info;
-  info.tool_version = source.tool_version;
-  info.templates_dir = source.templates_dir;
-  info.design_file = kDesignFileName;
-  info.design_sha256 = sha256_hex(design_text);
-  return fixedpoint::generate(spec, tuned.gains, info);
+  return fixedpoint::generate(spec, tuned.gains, fixedpoint::design_generation_info(kDesignFileName, design_text,
+                                                                                    source.templates_dir,
+                                                                                    source.tool_version));
 }
 
 PlantMeasurement summarise(const std::vector<VerifiedRun>& runs, PlantLevel level) {

@@ -39,6 +39,11 @@ struct TuneTargets {
   double overshoot_fraction = 1;
   double torque_fraction = 1;
   double wheel_speed_fraction = 1;
+  bool operator==(const TuneTargets& o) const {
+    return settling_fraction == o.settling_fraction && overshoot_fraction == o.overshoot_fraction &&
+           torque_fraction == o.torque_fraction && wheel_speed_fraction == o.wheel_speed_fraction;
+  }
+  bool operator!=(const TuneTargets& o) const { return !(*this == o); }
 };
 
 struct TuneOptions {
