@@ -14,7 +14,8 @@ add_executable(upright_board_tests
   test_board_sensor.cpp
   test_board_pins.cpp
   test_board_link.cpp
-  test_board_lockstep.cpp)
+  test_board_lockstep.cpp
+  test_board_eeprom.cpp)
 add_dependencies(upright_board_tests upright_pil_test_fw)
 target_link_libraries(upright_board_tests PRIVATE upright_board upright_spec GTest::gtest_main)
 target_compile_definitions(upright_board_tests PRIVATE

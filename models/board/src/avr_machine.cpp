@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
 
+#include <simavr/avr_eeprom.h>
 #include <simavr/avr_extint.h>
 #include <simavr/avr_ioport.h>
 #include <simavr/sim_elf.h>
@@ -31,7 +33,8 @@ void quiet_logger(avr_t* avr, const int level, const char* format, va_list argum
 
 }  // namespace
 
-AvrMachine::AvrMachine(const std::string& elf_path, double clock_hz, double analog_reference_V)
+AvrMachine::AvrMachine(const std::string& elf_path, double clock_hz, double analog_reference_V,
+                       const std::vector<std::uint8_t>& eeprom_image)
     : clock_hz_(clock_hz) {
   avr_global_logger_set(quiet_logger);
   elf_firmware_t firmware{};
@@ -45,11 +48,29 @@ AvrMachine::AvrMachine(const std::string& elf_path, double clock_hz, double anal
   avr_->log = LOG_ERROR;
   std::free(firmware.flash);
   std::free(firmware.eeprom);
+  if (!eeprom_image.empty()) set_eeprom(eeprom_image);
   // The ELF may carry its own clock (simavr's .mmcu section); the spec rules.
   avr_->frequency = static_cast<std::uint32_t>(clock_hz);
   const auto millivolts = static_cast<std::uint32_t>(analog_reference_V * 1000.0 + 0.5);
   avr_->vcc = avr_->avcc = avr_->aref = millivolts;
   avr_->sleep = no_sleep;
+}
+
+void AvrMachine::set_eeprom(const std::vector<std::uint8_t>& image) {
+  const std::size_t size = avr_->e2end + 1u;
+  if (image.size() != size)
+    throw std::runtime_error("PIL board: an EEPROM image of " + std::to_string(image.size()) +
+                             " bytes for the ATmega328P's " + std::to_string(size));
+  std::vector<std::uint8_t> bytes = image;
+  avr_eeprom_desc_t desc{bytes.data(), 0, static_cast<std::uint32_t>(size)};
+  avr_ioctl(avr_, AVR_IOCTL_EEPROM_SET, &desc);
+}
+
+std::vector<std::uint8_t> AvrMachine::eeprom() const {
+  std::vector<std::uint8_t> bytes(avr_->e2end + 1u);
+  avr_eeprom_desc_t desc{bytes.data(), 0, static_cast<std::uint32_t>(bytes.size())};
+  avr_ioctl(avr_, AVR_IOCTL_EEPROM_GET, &desc);
+  return bytes;
 }
 
 AvrMachine::~AvrMachine() {

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <simavr/sim_avr.h>
 #include <simavr/sim_irq.h>
@@ -17,7 +18,10 @@ namespace upright::board {
 class AvrMachine {
  public:
   // Throws std::runtime_error when the ELF cannot be read.
-  AvrMachine(const std::string& elf_path, double clock_hz, double analog_reference_V);
+  // A non-empty `eeprom_image` replaces the ELF's .eeprom section: the EEPROM
+  // a power cycle keeps.
+  AvrMachine(const std::string& elf_path, double clock_hz, double analog_reference_V,
+             const std::vector<std::uint8_t>& eeprom_image = {});
   ~AvrMachine();
   AvrMachine(const AvrMachine&) = delete;
   AvrMachine& operator=(const AvrMachine&) = delete;
@@ -42,6 +46,8 @@ class AvrMachine {
   // Calls `timer` at absolute cycle `when` (or now, if that has passed).
   void at_cycle(std::uint64_t when, avr_cycle_timer_t timer, void* param);
   std::uint8_t data(std::uint16_t address) const { return avr_->data[address]; }
+  // The whole EEPROM as it is now (1,024 bytes on the ATmega328P).
+  std::vector<std::uint8_t> eeprom() const;
   // Cycles the core spent asleep so far (SLEEP until an interrupt): the
   // time the firmware left free; the rest is its CPU load.
   std::uint64_t sleep_cycles() const { return sleep_cycles_; }
@@ -57,6 +63,7 @@ class AvrMachine {
 
  private:
   void no_level_poll();
+  void set_eeprom(const std::vector<std::uint8_t>& image);
 
   avr_t* avr_ = nullptr;
   double clock_hz_ = 0;

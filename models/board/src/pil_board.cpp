@@ -123,7 +123,7 @@ PlantOptions plant_options(const RobotSpec& spec, const PlantOptions& options) {
 PilBoard::Impl::Impl(const RobotSpec& spec, const std::string& elf_path, const PilOptions& options)
     : spec_(spec),
       options_(options),
-      machine_(elf_path, spec.mcu.clock_hz, spec.battery.adc_reference_V),
+      machine_(elf_path, spec.mcu.clock_hz, spec.battery.adc_reference_V, options.eeprom_image),
       plant_(spec, plant_options(spec, options.plant)),
       chip_(chip_params(spec, options.sensor_seed)) {
   if (!(options_.lockstep_period_s > 0) || options_.lockstep_period_s > 1e-3)
@@ -434,6 +434,7 @@ const Mpu6050& PilBoard::sensor() const { return impl_->chip_; }
 const Plant& PilBoard::plant() const { return impl_->plant_; }
 std::uint64_t PilBoard::cycle() const { return impl_->machine_.cycle(); }
 std::uint64_t PilBoard::sleep_cycles() const { return impl_->machine_.sleep_cycles(); }
+std::vector<std::uint8_t> PilBoard::eeprom_image() const { return impl_->machine_.eeprom(); }
 
 PilRun run_pil(const RobotSpec& spec, const std::string& elf_path, const PilOptions& options) {
   PilBoard board(spec, elf_path, options);

@@ -107,6 +107,9 @@ struct PilOptions {
   bool stop_when_fallen = true;
   std::string vcd_path;                // GTKWave trace of the board's pins; empty: none
   bool pty = false;                    // connect the UART to a pseudo-terminal too
+  // The EEPROM at power-on: empty, the ELF's .eeprom section (a fresh
+  // flash); else a previous board's eeprom_image() (a power cycle).
+  std::vector<std::uint8_t> eeprom_image;
   // Firmware functions to time exactly (demangled names without arguments,
   // e.g. "seed_robot::step", "__vector_11"); see FunctionProfile.
   std::vector<std::string> profile_functions;
@@ -241,6 +244,9 @@ class PilBoard {
   const Plant& plant() const;
   std::uint64_t cycle() const;
   std::uint64_t sleep_cycles() const;  // so far (PilCounters::sleep_cycles)
+  // The EEPROM now: pass it as PilOptions::eeprom_image to the next board
+  // for a power cycle.
+  std::vector<std::uint8_t> eeprom_image() const;
 
  private:
   class Impl;
