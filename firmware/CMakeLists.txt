@@ -49,8 +49,7 @@ if(NOT DEFINED UPRIGHT_STATIC_DIR)
 endif()
 add_library(upright_generated_controller STATIC ${UPRIGHT_GENERATED_DIR}/controller.cpp
                                                 ${UPRIGHT_STATIC_DIR}/fixed_arith.cpp)
-target_include_directories(upright_generated_controller PUBLIC ${UPRIGHT_GENERATED_DIR}
-                           PRIVATE ${UPRIGHT_STATIC_DIR})
+target_include_directories(upright_generated_controller PUBLIC ${UPRIGHT_GENERATED_DIR} ${UPRIGHT_STATIC_DIR})
 target_compile_options(upright_generated_controller PRIVATE -fstack-usage)
 
 add_executable(upright_firmware ${app_sources} ${UPRIGHT_FIRMWARE_LOGIC_SOURCES})

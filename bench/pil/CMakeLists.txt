@@ -4,7 +4,7 @@
 # plus the real firmware's loop and step interrupt on the PIL board.
 set(_robot seed-robot)
 set(_generated ${PROJECT_SOURCE_DIR}/generated/${_robot})
-set(_static_sources ${UPRIGHT_STATIC_DIR}/fixed_arith.hpp ${UPRIGHT_STATIC_DIR}/fixed_arith.cpp)
+file(GLOB _static_sources CONFIGURE_DEPENDS ${UPRIGHT_STATIC_DIR}/*)
 set(_avr_flags -mmcu=atmega328p -DF_CPU=16000000UL -Os -std=gnu++14 -fno-exceptions -ffunction-sections
                -fdata-sections -Wl,--gc-sections -I${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -40,18 +40,26 @@ add_custom_command(OUTPUT ${_float_elf}
 add_custom_target(bench_pil_avr DEPENDS ${_fixed_elf} ${_float_elf})
 
 # The same fixed-point program with its blocks out of line, for bench_blocks.
-# The blocks' anonymous namespace is an inline one named `blocks` in a copy of the source
-# (the profiler finds functions by their demangled names).
+# The blocks' anonymous namespace is an inline one named `blocks` in copies of
+# the shared blocks and the motor stage, found first on the include path (the
+# profiler finds functions by their demangled names).
 set(_blocks_elf ${CMAKE_CURRENT_BINARY_DIR}/fixed_blocks_bench.elf)
-set(_blocks_src ${CMAKE_CURRENT_BINARY_DIR}/controller_blocks.cpp)
+set(_blocks_dir ${CMAKE_CURRENT_BINARY_DIR}/named_blocks)
+set(_named_blocks)
+foreach(_inc cascade_blocks.inc stepper_stage.inc)
+  add_custom_command(OUTPUT ${_blocks_dir}/${_inc}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${_blocks_dir}
+    COMMAND sed "s/^namespace {$/inline namespace blocks {/" ${UPRIGHT_STATIC_DIR}/${_inc} > ${_blocks_dir}/${_inc}
+    DEPENDS ${UPRIGHT_STATIC_DIR}/${_inc} VERBATIM)
+  list(APPEND _named_blocks ${_blocks_dir}/${_inc})
+endforeach()
 add_custom_command(OUTPUT ${_blocks_elf}
-  COMMAND sed "s/^namespace {$/inline namespace blocks {/" ${_generated}/controller.cpp > ${_blocks_src}
   COMMAND ${UPRIGHT_avr_g___PROGRAM} ${_avr_flags} -fno-inline-functions-called-once -fno-inline-small-functions
-          -I${_generated} -I${UPRIGHT_STATIC_DIR} -DUPRIGHT_GENERATED_NAMESPACE=seed_robot
-          -o ${_blocks_elf} ${CMAKE_CURRENT_SOURCE_DIR}/fixed_bench_avr.cpp ${_blocks_src}
+          -iquote ${_blocks_dir} -I${_generated} -I${UPRIGHT_STATIC_DIR} -DUPRIGHT_GENERATED_NAMESPACE=seed_robot
+          -o ${_blocks_elf} ${CMAKE_CURRENT_SOURCE_DIR}/fixed_bench_avr.cpp ${_generated}/controller.cpp
           ${UPRIGHT_STATIC_DIR}/fixed_arith.cpp
   DEPENDS fixed_bench_avr.cpp bench_inputs.hpp ${_generated}/controller.cpp ${_generated}/controller.hpp
-          ${_generated}/params.hpp ${_static_sources}
+          ${_generated}/params.hpp ${_static_sources} ${_named_blocks}
   COMMENT "avr-g++: fixed-point controller bench, blocks out of line" VERBATIM)
 add_custom_target(bench_blocks_avr DEPENDS ${_blocks_elf})
 add_executable(bench_blocks bench_blocks.cpp)

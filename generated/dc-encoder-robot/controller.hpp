@@ -17,17 +17,6 @@
 
 namespace dc_encoder_robot {
 
-struct Inputs {
-  int16_t accel_x;              // MPU6050 ACCEL_XOUT, LSB (x forward)
-  int16_t accel_z;              // MPU6050 ACCEL_ZOUT, LSB (z up)
-  int16_t gyro_y;               // MPU6050 GYRO_YOUT, LSB; positive leaning further forward
-  int32_t wheel_counts_left;    // encoder counts
-  int32_t wheel_counts_right;
-  int16_t speed_command_mm_s;   // link: forward speed
-  int16_t turn_command_dps;     // link: turn rate, counter-clockwise
-  bool command_received;        // a command frame arrived since the last step
-};
-
 struct Outputs {
   int32_t duty_left;            // full duty x 2^-24, range -1..1 1, error <= 0.000945878 1
   int32_t duty_right;
@@ -50,13 +39,7 @@ struct Gains {
 };
 
 // Percent of each default gain (100 = the tuned value), as MSP SET_PID sends them.
-struct GainPercents {
-  uint8_t speed_ki;
-  uint8_t speed_kp;
-  uint8_t angle_ki;
-  uint8_t angle_kd;
-  uint8_t angle_kp;
-};
+struct GainPercents { uint8_t speed_ki, speed_kp, angle_ki, angle_kd, angle_kp; };
 
 struct State {
   int32_t gyro_bias;            // calibrated pitch-rate bias, in the rate format
@@ -84,16 +67,7 @@ struct State {
   Gains gains;
 };
 
-// gyro_bias_q8: the pitch-rate bias measured at calibration, gyro LSB x 2^-8.
-// Resets the gains to their defaults too.
-void reset(State& s, int32_t gyro_bias_q8);
-Outputs step(State& s, const Inputs& in);
-
-Gains default_gains();
-// default x percent / 100, rounded; percent above kMaxGainPercent is clamped.
-int32_t scaled_gain(int32_t default_gain, uint8_t percent);
-Gains gains_from_percent(const GainPercents& percents);
-void set_gains(State& s, const Gains& gains);
+#include "cascade_interface.inc"
 
 }  // namespace dc_encoder_robot
 

@@ -3,180 +3,25 @@
 // design: design.yaml sha256 609958aeb3929739515544edfb2cd9d764d2eb9109995730398408776aaa2fc2
 
 //
-// seed-robot: one function per block of the reference controller
-// (codegen/controller/src/reference_controller.cpp), with this robot's
-// constants and formats (params.hpp) in the fixed-point arithmetic every
-// robot shares (templates/static/fixed_arith.hpp: no product wider than 16 x
-// 16 -> 32 bits, shifts by whole bytes, no division). Every range and error
-// bound is proved by the generator (manifest.json); every clamp is a declared
-// saturation site.
+// seed-robot: the motor stage of templates/static/stepper_stage.inc and
+// the blocks every robot shares (templates/static/cascade_blocks.inc), with
+// this robot's constants and formats (params.hpp) in the fixed-point
+// arithmetic of templates/static/fixed_arith.hpp: no product wider than 16 x 16
+// -> 32 bits, shifts by whole bytes, no division. What is this robot's own is
+// in params.hpp and controller.hpp; the ranges and error bounds are proved in
+// manifest.json.
 #include "controller.hpp"
 #include "fixed_arith.hpp"
 
 namespace seed_robot {
-namespace {
 
-using namespace upright::fixed;
-
-// ---------------------------------------------------------------- blocks
-
-// Tilt from gravity in this robot's tilt format. Out of line: inlined, it
-// made the step's register allocation spill (about 80 cycles more per step).
-__attribute__((noinline)) int32_t accel_tilt(int16_t accel_x, int16_t accel_z) {
-  return tilt_from_gravity(accel_x, accel_z, kOctantToTiltShift, kHalfPi, kPi);
-}
-
-// Complementary filter tilt' = tilt + b (measured - tilt) + alpha dt rate,
-// accumulated in 40 bits (tilt and tilt_low) so that its rounding is not
-// amplified by 1 / b; the gyro bias's share is a constant from reset. The
-// rate is low-passed for the D term.
-void update_tilt_estimate(State& s, const Inputs& in) {
-  const int32_t measured = accel_tilt(in.accel_x, in.accel_z);
-  const int32_t rate = gyro_to_rate(in.gyro_y, kGyroToRateShift) - s.gyro_bias;  // gyro LSB x 2^-14, range -8.73131..8.73118 rad/s, error <= 4.91029e-06 rad/s
-  if (!s.started) {
-    s.tilt = measured;
-    s.tilt_low = 0;
-    s.tilt_rate = rate;
-    return;
-  }
-  const int32_t step = shift(mul_hi(measured - s.tilt, kFilterBlend), kFilterBlendShift) +
-                       shift(mul16_hi(in.gyro_y, kRateToTilt), kRateToTiltShift) - s.bias_to_tilt;  // tilt x 2^-8
-  add_40(s.tilt, s.tilt_low, step);
-  s.tilt_rate += shift(mul_hi(rate - s.tilt_rate, kRateLowpass), kRateLowpassShift);
-}
-
-// A drive command holds until the link has been silent for the timeout.
-void update_command(State& s, const Inputs& in) {
-  if (in.command_received) {
-    s.command_age_steps = 0;
-    // Held just past the limit first, so that the product fits the format.
-    const int16_t speed = (int16_t)clamp(in.speed_command_mm_s, kSpeedCommandInputLimit, kSiteMaxSpeedCommand);
-    const int16_t turn = (int16_t)clamp(in.turn_command_dps, kTurnCommandInputLimit, kSiteMaxTurnCommand);
-    s.speed_command = clamp(shift(mul16_hi(speed, kSpeedCommandScale), kSpeedCommandScaleShift), kMaxSpeedCommand,
-                            kSiteMaxSpeedCommand);
-    s.turn_command = clamp(shift(mul16_hi(turn, kTurnCommandScale), kTurnCommandScaleShift), kMaxTurnCommand,
-                           kSiteMaxTurnCommand);
-    // The turn's share of each step rate changes only with the command.
-    s.turn_step_rate = mul_by16(shift(s.turn_command, kWheelToStepRateShift), kWheelToStepRate);
-  } else if (s.command_age_steps < kLinkTimeoutSteps) {
-    ++s.command_age_steps;
-  }
-  if (s.command_age_steps >= kLinkTimeoutSteps) {
-    s.speed_command = 0;
-    s.turn_command = 0;
-    s.turn_step_rate = 0;
-  }
-}
-
-
-// Speed PI: speed error -> tilt set-point, in wheel units (the ground speed
-// is the wheel radius times wheel rate plus tilt rate).
-int32_t speed_loop(State& s) {
-
-  const int32_t wheel = s.wheel_speed;
-  const int32_t error = s.speed_command - wheel - shift(product(s.tilt_rate, kTiltRateToWheel, kTiltRateToWheelForm), kTiltRateToWheelShift);
-  s.speed_integral = clamp(s.speed_integral + shift(product(error, s.gains.speed_ki, kSpeedKiForm), kSpeedKiShift), kTiltSetpointLimit,
-                           kSiteTiltSetpointLimit);
-  return clamp(shift(product(error, s.gains.speed_kp, kSpeedKpForm), kSpeedKpShift) + s.speed_integral, kTiltSetpointLimit,
-               kSiteTiltSetpoint);
-}
-
-// Angle PID: tilt error -> wheel speed set-point, D on the filtered rate,
-// integrator clamped, then the acceleration (slew) limit.
-int32_t angle_loop(State& s, int32_t tilt_setpoint) {
-  const int32_t error = s.tilt - shift(tilt_setpoint, kSetpointToTiltShift);
-  s.angle_integral = clamp(s.angle_integral + shift(product(error, s.gains.angle_ki, kAngleKiForm), kAngleKiShift), kMaxWheelSpeed,
-                           kSiteMaxWheelSpeed);
-  const int32_t target = clamp(shift(product(error, s.gains.angle_kp, kAngleKpForm), kAngleKpShift) + s.angle_integral +
-                                   shift(product(s.tilt_rate, s.gains.angle_kd, kAngleKdForm), kAngleKdShift),
-                               kMaxWheelSpeed, kSiteWheelTarget);
-  s.wheel_speed += clamp(target - s.wheel_speed, kMaxWheelStep, kSiteWheelSlew);
-  return s.wheel_speed;
-}
-
-
-// Wheel speed in counts per control step times the control rate is the step
-// rate: an integer product after the shift to the step rate's 2^-16; the
-// turn's share was formed with the command.
-void motor_outputs(State& s, int32_t forward, Outputs& out) {
-  const int32_t forward_rate = mul_by16(shift(forward, kWheelToStepRateShift), kWheelToStepRate);
-  out.step_rate_left = forward_rate - s.turn_step_rate;
-  out.step_rate_right = forward_rate + s.turn_step_rate;
-}
-
-// After a fall: everything but the filter, the link state and the counters.
-void disarm(State& s) {
-  s.speed_integral = 0;
-  s.angle_integral = 0;
-  s.wheel_speed = 0;
-
-  s.armed = false;
-}
-
-}  // namespace
-
-Gains default_gains() {
-  Gains g;
-  g.speed_ki = kSpeedKi;
-  g.speed_kp = kSpeedKp;
-  g.angle_ki = kAngleKi;
-  g.angle_kd = kAngleKd;
-  g.angle_kp = kAngleKp;
-  return g;
-}
-
-// gain = default x percent / 100, rounded, percent at most kMaxGainPercent.
-int32_t scaled_gain(int32_t default_gain, uint8_t percent) {
-  if (percent > kMaxGainPercent) percent = kMaxGainPercent;
-  const int32_t whole = default_gain / 100;
-  const int32_t rest = default_gain % 100;
-  return whole * percent + (rest * percent + 50) / 100;
-}
+Gains default_gains() { return Gains{ kSpeedKi, kSpeedKp, kAngleKi, kAngleKd, kAngleKp }; }
 
 Gains gains_from_percent(const GainPercents& p) {
-  Gains g;
-  g.speed_ki = scaled_gain(kSpeedKi, p.speed_ki);
-  g.speed_kp = scaled_gain(kSpeedKp, p.speed_kp);
-  g.angle_ki = scaled_gain(kAngleKi, p.angle_ki);
-  g.angle_kd = scaled_gain(kAngleKd, p.angle_kd);
-  g.angle_kp = scaled_gain(kAngleKp, p.angle_kp);
-  return g;
+  return Gains{ scaled_gain(kSpeedKi, p.speed_ki), scaled_gain(kSpeedKp, p.speed_kp), scaled_gain(kAngleKi, p.angle_ki), scaled_gain(kAngleKd, p.angle_kd), scaled_gain(kAngleKp, p.angle_kp) };
 }
 
-void reset(State& s, int32_t gyro_bias_q8) {
-  s = State();
-  s.gains = default_gains();
-  const int32_t bias_q8 = clamp(gyro_bias_q8, kMaxGyroBias, kSiteGyroBias);
-  s.gyro_bias = shift(bias_q8, kBiasToRateShift);
-  s.bias_to_tilt = shift(mul_hi(bias_q8 * 256, kRateToTilt), kRateToTiltShift);
-}
-
-void set_gains(State& s, const Gains& g) { s.gains = g; }
-
-Outputs step(State& s, const Inputs& in) {
-  update_tilt_estimate(s, in);
-  update_command(s, in);
-
-  // Released by hand inside the cut-off it balances; after a fall it waits
-  // to be stood up near upright.
-  const int32_t tilt_abs = abs32(s.tilt);
-  if (!s.started) s.armed = tilt_abs < kFallCutoff;
-  s.started = true;
-  if (s.armed && tilt_abs > kFallCutoff) disarm(s);
-  if (!s.armed && tilt_abs < kRearmTilt) s.armed = true;
-  Outputs out;  // every field set below (clearing the whole struct costs a loop)
-  out.tilt = s.tilt;
-  out.motors_enabled = s.armed;
-  if (s.armed) {
-    out.tilt_setpoint = speed_loop(s);
-    motor_outputs(s, angle_loop(s, out.tilt_setpoint), out);
-  } else {
-    out.tilt_setpoint = 0;
-
-    out.step_rate_left = 0;
-    out.step_rate_right = 0;
-  }
-  return out;
-}
+#include "stepper_stage.inc"
+#include "cascade_blocks.inc"
 
 }  // namespace seed_robot

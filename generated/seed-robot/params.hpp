@@ -4,13 +4,9 @@
 
 //
 // seed-robot: every gain, limit and format of the fixed-point controller as a
-// named integer. A gain k with shift s multiplies a raw value x as
-// mul_hi(x, k) / 2^s (x * k / 2^(32 + s)) or mul16_hi(x, k) / 2^s
-// (x * k / 2^(16 + s)); a negative s multiplies by 2^-s. A gain with a
-// k<Gain>Form is formed as its comment says (fixed_arith.hpp's product()):
-// the half form drops x's lower half (x * k / 2^(32 + s) still), the narrow
-// one also keeps k to 16 bits (x * k / 2^(16 + s)). The comment gives the
-// real value and its unit. Gains marked "default" are run-time gains.
+// named integer. Each comment gives the real value, its unit and how the
+// gain multiplies: a product of templates/static/fixed_arith.hpp, then
+// shift() by the gain's k<Gain>Shift. Gains marked "default" are run-time gains.
 #ifndef UPRIGHT_GENERATED_SEED_ROBOT_PARAMS_HPP
 #define UPRIGHT_GENERATED_SEED_ROBOT_PARAMS_HPP
 

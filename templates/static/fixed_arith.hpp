@@ -1,8 +1,8 @@
 // The fixed-point arithmetic every generated controller is built from, the
-// same for every robot: generated/<robot>/controller.cpp includes it and
-// keeps only that robot's constants, formats and blocks. It is the
-// arithmetic an 8-bit AVR does cheaply: every product is built from 16 x 16
-// -> 32-bit multiplies (mul_hi, mul16_hi, mul_ss; a gain's product as narrow
+// same for every robot: the shared blocks (cascade_blocks.inc) and the motor
+// stages are written in it, and generated/<robot>/ keeps only that robot's
+// constants and formats. It is the arithmetic an 8-bit AVR does cheaply:
+// every product is built from 16 x 16 -> 32-bit multiplies (mul_hi, mul16_hi, mul_ss; a gain's product as narrow
 // as its error budget allows, see product()), every shift is by whole bytes
 // (a left one by at most seven more doublings), nothing is wider than 32 bits
 // and nothing divides. codegen/fixedpoint's analyser mirrors it operation for

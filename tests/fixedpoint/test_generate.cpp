@@ -2,6 +2,8 @@
 // holds to the generated-code contract and compiles for the ATmega328P.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -121,7 +123,9 @@ TEST(Generate, SourcesUseOnlyStdintAndNoFloatingPoint) {
     std::string rest = code;
     while (std::regex_search(rest, m, std::regex(R"(#include\s*[<"]([^>"]+)[>"])"))) {
       const std::string inc = m[1];
-      EXPECT_TRUE(inc == "stdint.h" || inc == "params.hpp" || inc == "controller.hpp" || inc == "fixed_arith.hpp")
+      const auto& statics = static_file_names();
+      EXPECT_TRUE(inc == "stdint.h" || inc == "params.hpp" || inc == "controller.hpp" ||
+                  std::find(statics.begin(), statics.end(), inc) != statics.end())
           << file << ": " << inc;
       rest = m.suffix();
     }

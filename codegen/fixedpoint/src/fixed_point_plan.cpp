@@ -1,7 +1,7 @@
 // Range and error analysis of one control step, block for block as in
-// reference_controller.cpp and templates/controller.cpp.mustache, in the
-// arithmetic of templates/static/fixed_arith.hpp. Each operation here
-// mirrors one line of the template: when a line there changes, the matching
+// reference_controller.cpp and templates/static/cascade_blocks.inc with its
+// motor stages, in the arithmetic of templates/static/fixed_arith.hpp. Each
+// operation here mirrors one line there: when a line there changes, the matching
 // analysis changes here, and the SIL test checks that the two agree
 // (measured error <= bound).
 #include "upright/fixed_point_plan.hpp"

@@ -97,6 +97,7 @@ void set_identity(data& d, const RobotSpec& spec, const FixedPointPlan& plan, co
   d.set("dc_motor", plan.dc_motor);
   d.set("dc_motor_flag", plan.dc_motor ? "1" : "0");
   d.set("actuator", plan.dc_motor ? "dc_motor" : "stepper");
+  d.set("motor_stage_file", plan.dc_motor ? "dc_motor_stage.inc" : "stepper_stage.inc");
   d.set("byte_aligned", plan.byte_aligned ? "true" : "false");
 }
 
@@ -206,7 +207,8 @@ std::string render(const fs::path& dir, const std::string& name, const data& d, 
 fs::path static_dir(const fs::path& templates_dir) { return templates_dir / "static"; }
 
 const std::vector<std::string>& static_file_names() {
-  static const std::vector<std::string> names{"fixed_arith.hpp", "fixed_arith.cpp"};
+  static const std::vector<std::string> names{"fixed_arith.hpp",    "fixed_arith.cpp",   "cascade_interface.inc",
+                                              "cascade_blocks.inc", "stepper_stage.inc", "dc_motor_stage.inc"};
   return names;
 }
 

@@ -35,7 +35,7 @@ std::vector<fs::path> sorted_sources(const fs::path& dir) {
   std::vector<fs::path> files;
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
     const std::string ext = e.path().extension().string();
-    if (e.is_regular_file() && (ext == ".cpp" || ext == ".hpp")) files.push_back(e.path());
+    if (e.is_regular_file() && (ext == ".cpp" || ext == ".hpp" || ext == ".inc")) files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
   return files;

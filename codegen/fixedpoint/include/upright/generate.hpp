@@ -35,7 +35,9 @@ struct Generation {
 // (on the include path) and its source compiled beside it. The manifest
 // lists their sha256, so that a change to them makes generated code stale.
 std::filesystem::path static_dir(const std::filesystem::path& templates_dir);
-const std::vector<std::string>& static_file_names();  // fixed_arith.hpp, fixed_arith.cpp
+// The arithmetic, the shared blocks and the motor stages every generated
+// controller is compiled with (templates/static/).
+const std::vector<std::string>& static_file_names();
 std::filesystem::path static_source(const std::filesystem::path& templates_dir);  // the one to compile
 
 // C identifier of a robot name ("seed-robot" -> "seed_robot").
