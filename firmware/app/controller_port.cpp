@@ -18,10 +18,13 @@ gen::Gains g_gains = gen::default_gains();
 const uint8_t kPidRowAngle = 1;  // MultiWii's pitch row
 const uint8_t kPidRowSpeed = 9;  // MultiWii's vel row
 
-uint8_t clamp_percent(uint8_t& byte) {
-  if (byte > gen::kMaxGainPercent) byte = gen::kMaxGainPercent;
+uint8_t held_in_band(uint8_t& byte, uint8_t low, uint8_t high) {
+  if (byte < low) byte = low;
+  if (byte > high) byte = high;
   return byte;
 }
+
+bool in_band(uint8_t byte, uint8_t low, uint8_t high) { return byte >= low && byte <= high; }
 
 // x / 2^shift rounded to nearest, as int32 (shift may be 0).
 inline int32_t round_shift(int32_t x, uint8_t shift) {
@@ -80,13 +83,23 @@ void controller_reset(int32_t gyro_bias_q8) {
 
 void controller_set_pid(MspPid& pid) {
   gen::GainPercents p;
-  p.angle_kp = clamp_percent(pid.row[kPidRowAngle].p);
-  p.angle_ki = clamp_percent(pid.row[kPidRowAngle].i);
-  p.angle_kd = clamp_percent(pid.row[kPidRowAngle].d);
-  p.speed_kp = clamp_percent(pid.row[kPidRowSpeed].p);
-  p.speed_ki = clamp_percent(pid.row[kPidRowSpeed].i);
+  p.angle_kp = held_in_band(pid.row[kPidRowAngle].p, gen::kAngleKpLowPercent, gen::kAngleKpHighPercent);
+  p.angle_ki = held_in_band(pid.row[kPidRowAngle].i, gen::kAngleKiLowPercent, gen::kAngleKiHighPercent);
+  p.angle_kd = held_in_band(pid.row[kPidRowAngle].d, gen::kAngleKdLowPercent, gen::kAngleKdHighPercent);
+  p.speed_kp = held_in_band(pid.row[kPidRowSpeed].p, gen::kSpeedKpLowPercent, gen::kSpeedKpHighPercent);
+  p.speed_ki = held_in_band(pid.row[kPidRowSpeed].i, gen::kSpeedKiLowPercent, gen::kSpeedKiHighPercent);
   g_gains = gen::gains_from_percent(p);
   gen::set_gains(g_state, g_gains);
+}
+
+bool msp_accepts_pid(const MspPid& pid) { return controller_pid_in_band(pid); }
+
+bool controller_pid_in_band(const MspPid& pid) {
+  return in_band(pid.row[kPidRowAngle].p, gen::kAngleKpLowPercent, gen::kAngleKpHighPercent) &&
+         in_band(pid.row[kPidRowAngle].i, gen::kAngleKiLowPercent, gen::kAngleKiHighPercent) &&
+         in_band(pid.row[kPidRowAngle].d, gen::kAngleKdLowPercent, gen::kAngleKdHighPercent) &&
+         in_band(pid.row[kPidRowSpeed].p, gen::kSpeedKpLowPercent, gen::kSpeedKpHighPercent) &&
+         in_band(pid.row[kPidRowSpeed].i, gen::kSpeedKiLowPercent, gen::kSpeedKiHighPercent);
 }
 
 ActuatorCommand controller_step(const ImuSample& imu, const int16_t accel_zero[3],

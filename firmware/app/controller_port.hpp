@@ -33,11 +33,16 @@ void controller_reset(int32_t gyro_bias_q8);
 // MSP PID rows -> the controller's run-time gains. Each byte is a percent of
 // the generated (tuned) gain: 100 = as tuned, 0 = off. Row pitch (1) holds
 // the angle loop's P, I, D; row vel (9) the speed loop's P and I (its D is
-// unused). Bytes above the generated kMaxGainPercent are clamped to it, in
-// `pid` too, so that the PID reply shows what is in force; the other rows are
-// kept as sent. Every setting in that range is inside the generated code's
-// proof (manifest.json "runtime_gains").
+// unused). Each gain's byte is held to its generated band (k<Gain>LowPercent
+// .. k<Gain>HighPercent, inside the code's proof: manifest.json
+// "runtime_gains"), in `pid` too, so that the PID reply shows what is in
+// force; the other rows are kept as sent. A SET_PID goes through
+// controller_pid_in_band first; the stored gains of an older build are held.
 void controller_set_pid(MspPid& pid);
+
+// Whether every run-time gain's byte of `pid` is within its band: the loop
+// keeps the spec's margins there (upright tune's live-tuning band).
+bool controller_pid_in_band(const MspPid& pid);
 
 // One control step. accel_zero is subtracted from the accelerometer.
 ActuatorCommand controller_step(const ImuSample& imu, const int16_t accel_zero[3],

@@ -123,7 +123,7 @@ bool act_on_requests(bool armed) {
   }
   if (g_requests.pid_received) {
     g_params.pid = g_requests.pid;
-    controller_set_pid(g_params.pid);  // into the running controller (clamped)
+    controller_set_pid(g_params.pid);  // into the running controller (inside every band)
     g_requests.pid_received = false;
   }
   if (g_requests.acc_calibration && !armed) {

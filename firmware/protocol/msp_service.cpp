@@ -36,12 +36,15 @@ uint8_t msp_respond(const MspFrame& request, const MspTelemetry& t, MspRequests&
       }
       requests.rc_received = true;
       break;
-    case kMspSetPid:
-      if (!msp_parse(request.payload, request.length, requests.pid)) {
+    case kMspSetPid: {
+      MspPid pid;
+      if (!msp_parse(request.payload, request.length, pid) || !msp_accepts_pid(pid)) {
         return reply_error(request, reply, capacity);
       }
+      requests.pid = pid;
       requests.pid_received = true;
       break;
+    }
     case kMspAccCalibration: requests.acc_calibration = true; break;
     case kMspEepromWrite: requests.eeprom_write = true; break;
     default: return reply_error(request, reply, capacity);

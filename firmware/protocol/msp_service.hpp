@@ -34,8 +34,15 @@ struct MspRequests {
 
 // Writes the reply frame for request into reply (capacity >= kMspMaxFrame)
 // and returns its size: the data for a query, an empty '>' acknowledgement
-// for a command, an empty '!' error for an unknown command or a command whose
-// payload has the wrong length. Returns 0 for frames that are not requests.
+// for a command, an empty '!' error for an unknown command, a command whose
+// payload has the wrong length, or a SET_PID that msp_accepts_pid refuses.
+// Returns 0 for frames that are not requests.
+// Whether a SET_PID may take effect; a refused one gets an error reply and
+// leaves MspRequests::pid as it was. Defined by the program that links the
+// service (the firmware: the live-tuning band, app/controller_port.hpp), a
+// direct call so that the stack's static bound still holds.
+bool msp_accepts_pid(const MspPid& pid);
+
 uint8_t msp_respond(const MspFrame& request, const MspTelemetry& telemetry,
                     MspRequests& requests, uint8_t* reply, uint8_t capacity);
 

@@ -15,6 +15,12 @@ gains:
   motor_kp: 0.04149562515035632
   motor_ki: 0.04386519225499316
   motor_kd: 0
+live_tuning_band_percent:
+  speed_kp: {low: 22, high: 166}
+  speed_ki: {low: 1, high: 175}
+  angle_kp: {low: 67, high: 175}
+  angle_ki: {low: 51, high: 175}
+  angle_kd: {low: 0, high: 175}
 metrics:
   nominal:
     - scenario: initial_tilt_10deg

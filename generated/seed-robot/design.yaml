@@ -15,6 +15,12 @@ gains:
   motor_kp: 0.05
   motor_ki: 1
   motor_kd: 0
+live_tuning_band_percent:
+  speed_kp: {low: 88, high: 100}
+  speed_ki: {low: 1, high: 100}
+  angle_kp: {low: 100, high: 111}
+  angle_ki: {low: 77, high: 100}
+  angle_kd: {low: 100, high: 143}
 metrics:
   nominal:
     - scenario: initial_tilt_10deg

@@ -59,4 +59,45 @@ TEST(DesignFile, DamagedFileNamesTheLine) {
   std::filesystem::remove(path);
 }
 
+DesignFile with_bands() {
+  DesignFile d = sample();
+  int low = 10;
+  for (const char* name : kRuntimeGainNames) d.live_tuning_bands.push_back({name, low++, 150});
+  return d;
+}
+
+// Reads `text` as a design file; the diagnostics' key paths, or "" when it reads.
+std::string read_problems(const std::string& text) {
+  const auto path = (std::filesystem::temp_directory_path() / "upright-design-bands.yaml").string();
+  write_file_atomically(path, text);
+  std::string keys;
+  try {
+    read_design_file(path);
+  } catch (const SpecError& e) {
+    for (const auto& d : e.diagnostics()) keys += d.key_path + " ";
+  }
+  std::filesystem::remove(path);
+  return keys;
+}
+
+TEST(DesignFile, LiveTuningBandsRoundTripAndAFileWithoutThemReadsAsNone) {
+  const auto path = (std::filesystem::temp_directory_path() / "upright-design-bands.yaml").string();
+  write_design_file(path, with_bands());
+  const DesignFile back = read_design_file(path);
+  ASSERT_EQ(back.live_tuning_bands.size(), 5u);
+  EXPECT_EQ(back.live_tuning_bands[2].gain, "angle_kp");
+  EXPECT_EQ(back.live_tuning_bands[2].low_percent, 12);
+  EXPECT_EQ(back.live_tuning_bands[2].high_percent, 150);
+  EXPECT_TRUE(read_design_file((write_design_file(path, sample()), path)).live_tuning_bands.empty());
+  std::filesystem::remove(path);
+}
+
+TEST(DesignFile, ABandThatLeavesOutTheTunedValueNamesTheGain) {
+  std::string text = design_file_yaml(with_bands());
+  const size_t at = text.find("angle_kd: {low: 14, high: 150}");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, 30, "angle_kd: {low: 14, high: 90}");
+  EXPECT_NE(read_problems(text).find("live_tuning_band_percent.angle_kd"), std::string::npos);
+}
+
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "msp_test_support.hpp"
 #include "protocol/msp_parser.hpp"
+#include "protocol/msp_service.hpp"
 #include "protocol/ring_buffer.hpp"
 
 namespace upright::fw {
@@ -155,4 +156,8 @@ TEST(MspFuzz, PollingConsumesAtMostTheBudgetPerCall) {
 }
 
 }  // namespace
+
+// The program's band check: the fuzz run takes both answers.
+bool msp_accepts_pid(const MspPid& pid) { return pid.row[1].p <= 150; }
+
 }  // namespace upright::fw

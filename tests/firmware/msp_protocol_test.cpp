@@ -273,8 +273,8 @@ class MspServiceTest : public ::testing::Test {
     return station.frames;
   }
 
-  MspTelemetry telemetry;
-  MspRequests requests;
+  MspTelemetry telemetry{};
+  MspRequests requests{};
 };
 
 TEST_F(MspServiceTest, AnswersQueries) {
@@ -320,6 +320,23 @@ TEST_F(MspServiceTest, WrongLengthAndUnknownCommandsGetErrors) {
   EXPECT_FALSE(requests.rc_received);
 }
 
+TEST_F(MspServiceTest, ASetPidTheCheckRefusesGetsAnErrorAndLeavesThePidAsItWas) {
+  std::vector<uint8_t> inside(30, 100), outside(30, 100);
+  inside[3] = 150;  // row 1 (pitch), P
+  outside[3] = 151;
+  auto replies = exchange(hand_frame('<', kMspSetPid, inside));
+  ASSERT_EQ(replies.size(), 1u);
+  EXPECT_EQ(replies[0], (ReceivedFrame{'>', kMspSetPid, {}}));
+  ASSERT_TRUE(requests.pid_received);
+  EXPECT_EQ(requests.pid.row[1].p, 150);
+  requests.pid_received = false;
+  replies = exchange(hand_frame('<', kMspSetPid, outside));
+  ASSERT_EQ(replies.size(), 1u);
+  EXPECT_EQ(replies[0], (ReceivedFrame{'!', kMspSetPid, {}}));
+  EXPECT_FALSE(requests.pid_received);
+  EXPECT_EQ(requests.pid.row[1].p, 150);
+}
+
 TEST(ByteRing, FifoOrderAcrossIndexWrapAndFullDetection) {
   ByteRing<8> ring;
   uint8_t next_in = 0, next_out = 0, b = 0;
@@ -359,4 +376,9 @@ TEST(ByteRing, PushAllQueuesWholeBlocksAcrossTheWrapOrNothing) {
 }
 
 }  // namespace
+
+// The program's band check (the firmware's is controller_pid_in_band): here
+// a SET_PID whose pitch P byte is above 150 is refused.
+bool msp_accepts_pid(const MspPid& pid) { return pid.row[1].p <= 150; }
+
 }  // namespace upright::fw

@@ -12,6 +12,7 @@
 
 #include "test_support.hpp"
 #include "upright/file_io.hpp"
+#include "upright/generate_from_design.hpp"
 
 namespace {
 
@@ -94,10 +95,8 @@ TEST(Generate, FailureLeavesTheOldFiles) {
 TEST(Generate, CommittedOutputIsFresh) {
   for (const char* name : {"seed-robot", "dc-encoder-robot"}) {
     const auto r = test::robot(name);
-    GenerationInfo i = info();
-    i.tool_version = UPRIGHT_VERSION_STRING;
-    i.design_sha256 = sha256_hex(read_file(test::repo(std::string("generated/") + name + "/design.yaml")));
-    const Generation g = generate(r.spec, r.gains, i);
+    const std::string design = test::repo(std::string("generated/") + name + "/design.yaml");
+    const Generation g = generate_from_design(r.spec, design, info().templates_dir, UPRIGHT_VERSION_STRING);
     EXPECT_TRUE(stale_files(test::repo(std::string("generated/") + name), g.files).empty())
         << name << ": run upright generate models/" << name << ".yaml";
   }

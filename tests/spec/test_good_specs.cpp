@@ -92,6 +92,13 @@ TEST(SeedSpec, AGivenChassisHeightSetsTheLyingTilt) {
   EXPECT_NEAR(upright::lying_tilt_rad(s), std::acos(-0.030 / 0.18), 1e-12);  // 99.6 deg
 }
 
+TEST(SeedSpec, LiveTuningKeepsTheMarginsUnlessTheProvedRangeIsAskedFor) {
+  EXPECT_EQ(seed().controller.live_tuning_band, upright::LiveTuningBand::margins);
+  std::string text = upright::read_file(std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml");
+  text.replace(text.find("  limits:\n    tilt_setpoint_limit_deg"), 0, "  live_tuning_band: proved_range\n");
+  EXPECT_EQ(upright::parse_spec(text, "experiments.yaml").controller.live_tuning_band, upright::LiveTuningBand::proved_range);
+}
+
 TEST(SeedSpec, HashIsOfTheFileBytes) {
   const auto s = seed();
   const std::string bytes = upright::read_file(std::string(UPRIGHT_MODELS_DIR) + "/seed-robot.yaml");

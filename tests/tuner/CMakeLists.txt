@@ -1,6 +1,6 @@
 set(models_dir UPRIGHT_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-upright_gtest(tuner_tests LABEL unit SOURCES test_loop_model.cpp test_tuner.cpp
-  LIBRARIES upright_tuner upright_plant DEFINITIONS ${models_dir})
+upright_gtest(tuner_tests LABEL unit SOURCES test_loop_model.cpp test_tuner.cpp test_live_tuning_band.cpp
+  LIBRARIES upright_tuner upright_plant upright_fixedpoint DEFINITIONS ${models_dir} UPRIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The loop model against MIL, and the committed DC design on the nonlinear plant.
 upright_gtest(tuner_closed_loop_tests LABEL closed_loop SOURCES test_loop_vs_mil.cpp

@@ -66,6 +66,15 @@ void emit_gains(YAML::Emitter& out, const CascadeGains& g) {
   out << YAML::EndMap;
 }
 
+void emit_bands(YAML::Emitter& out, const std::vector<GainBand>& bands) {
+  if (bands.empty()) return;
+  out << YAML::Key << "live_tuning_band_percent" << YAML::Value << YAML::BeginMap;
+  for (const GainBand& b : bands)
+    out << YAML::Key << b.gain << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "low" << YAML::Value
+        << b.low_percent << YAML::Key << "high" << YAML::Value << b.high_percent << YAML::EndMap;
+  out << YAML::EndMap;
+}
+
 void emit_metrics(YAML::Emitter& out, const TuneMetrics& m) {
   out << YAML::Key << "metrics" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "nominal" << YAML::Value << YAML::BeginSeq;
@@ -96,6 +105,17 @@ CascadeGains read_gains(yaml::Mapping m) {
   CascadeGains g;
   read_fields(m, kGainFields, g);
   return g;
+}
+
+std::vector<GainBand> read_bands(yaml::Mapping m) {
+  std::vector<GainBand> bands;
+  for (const char* name : kRuntimeGainNames) {
+    yaml::Mapping b = m.mapping(name);
+    GainBand band{name, b.integer("low", yaml::Bounds::between(0, 255)), b.integer("high", yaml::Bounds::between(0, 255))};
+    if (band.low_percent > 100 || band.high_percent < 100) m.error(name, "the band must hold 100 (the tuned value)");
+    bands.push_back(band);
+  }
+  return bands;
 }
 
 TuneMetrics read_metrics(yaml::Mapping m) {
@@ -132,6 +152,7 @@ std::string design_file_yaml(const DesignFile& d) {
   out << YAML::Key << "spec_path" << YAML::Value << d.spec_path;
   out << YAML::Key << "spec_sha256" << YAML::Value << d.spec_sha256;
   emit_gains(out, d.gains);
+  emit_bands(out, d.live_tuning_bands);
   emit_metrics(out, d.metrics);
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
@@ -158,6 +179,7 @@ DesignFile read_design_file(const std::string& path) {
     d.spec_path = top.text("spec_path");
     d.spec_sha256 = top.text("spec_sha256");
     d.gains = read_gains(top.mapping("gains"));
+    if (top.has("live_tuning_band_percent")) d.live_tuning_bands = read_bands(top.mapping("live_tuning_band_percent"));
     d.metrics = read_metrics(top.mapping("metrics"));
   }
   if (!diags.empty()) throw SpecError(diags.sorted());

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -119,6 +120,24 @@ void set_constants_and_tables(data& d, const FixedPointPlan& plan) {
   d.set("atan_error", num(plan.atan_error_rad));
 }
 
+// Each run-time gain's band, and the constants the firmware checks SET_PID
+// against, after kMaxGainPercent.
+void apply_live_tuning_bands(FixedPointPlan& plan, const std::vector<GainBand>& bands) {
+  std::vector<Constant> limits;
+  for (RuntimeGain& g : plan.runtime_gains) {
+    g.low_percent = 0;
+    g.high_percent = plan.max_gain_percent;
+    for (const GainBand& b : bands)
+      if (b.gain == g.field)
+        g.low_percent = std::max(b.low_percent, 0), g.high_percent = std::min(b.high_percent, plan.max_gain_percent);
+    limits.push_back({"k" + g.name + "LowPercent", "uint8_t", g.low_percent, "SET_PID accepts this percent at least"});
+    limits.push_back({"k" + g.name + "HighPercent", "uint8_t", g.high_percent, "and at most"});
+  }
+  const auto after = std::find_if(plan.constants.begin(), plan.constants.end(),
+                                  [](const Constant& c) { return c.name == "kMaxGainPercent"; });
+  plan.constants.insert(after == plan.constants.end() ? after : after + 1, limits.begin(), limits.end());
+}
+
 // The gains the ground station may scale (MSP SET_PID), up to max_gain_percent.
 void set_runtime_gains(data& d, const FixedPointPlan& plan) {
   const double max_scale = plan.max_gain_percent / 100.0;
@@ -134,6 +153,8 @@ void set_runtime_gains(data& d, const FixedPointPlan& plan) {
           item.set("si_per_k", num(g.si_per_k));
           item.set("form", g.form);
           item.set("max", num(g.default_value * max_scale));
+          item.set("low_percent", std::to_string(g.low_percent));
+          item.set("high_percent", std::to_string(g.high_percent));
           return item;
         }));
 }
@@ -221,10 +242,12 @@ std::string robot_identifier(const std::string& robot) {
   return id;
 }
 
-Generation generate(const RobotSpec& spec, const CascadeGains& gains, const GenerationInfo& info) {
+Generation generate(const RobotSpec& spec, const CascadeGains& gains, const GenerationInfo& info,
+                    const std::vector<GainBand>& live_tuning_bands) {
   Generation g;
   g.design = make_controller_design(spec, gains);
   g.plan = analyse(spec, g.design);
+  apply_live_tuning_bands(g.plan, live_tuning_bands);
   const fs::path dir(info.templates_dir);
   const data d = template_data(spec, g, info);
   const std::string header = read_text(dir / "header.mustache");

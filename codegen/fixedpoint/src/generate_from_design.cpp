@@ -23,7 +23,8 @@ Generation generate_from_design(const RobotSpec& spec, const std::string& design
   const DesignFile design = read_design_file(design_path);
   return generate(spec, design.gains,
                   design_generation_info(std::filesystem::path(design_path).filename().string(), read_file(design_path),
-                                         templates_dir, tool_version));
+                                         templates_dir, tool_version),
+                  design.live_tuning_bands);
 }
 
 }  // namespace upright::fixedpoint

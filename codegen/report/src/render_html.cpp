@@ -82,14 +82,17 @@ std::string bode_plots(const std::vector<BodePoint>& bode) {
          svg_plot({"Bode: loop gain phase", "frequency Hz", "deg", true}, {phase, minus180, plus180});
 }
 
+data named_value_row(const NamedValue& v) {
+  data row;
+  row.set("name", v.name);
+  row.set("value", v.value);
+  row.set("unit", v.unit);
+  return row;
+}
+
 void add_gains(const ReportData& d, data& page) {
-  page.set("gains", list_of(d.gains, [](const NamedValue& g) {
-             data row;
-             row.set("name", g.name);
-             row.set("value", g.value);
-             row.set("unit", g.unit);
-             return row;
-           }));
+  page.set("gains", list_of(d.gains, named_value_row));
+  page.set("live_tuning_bands", or_false(!d.live_tuning_bands.empty(), data("rows", list_of(d.live_tuning_bands, named_value_row))));
   data margins;
   if (d.margins) {
     margins.set("gain_db", fmt::format("{:.1f}", d.margins->gain_margin_db));

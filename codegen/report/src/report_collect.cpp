@@ -86,6 +86,8 @@ Trace pil_trace(const PilRun& run, const RobotSpec& spec, const std::string& sce
 
 void add_fixed_point(const fixedpoint::FixedPointPlan& plan, const fixedpoint::SilOpenLoopReport* sil,
                      ReportData& data) {
+  for (const fixedpoint::RuntimeGain& g : plan.runtime_gains)
+    data.live_tuning_bands.push_back({g.field, fmt::format("{} .. {}", g.low_percent, g.high_percent), "%"});
   for (const fixedpoint::Signal& s : plan.signals) {
     FixedPointRow row;
     row.signal = s.name;

@@ -6,6 +6,7 @@
 
 #include "upright/design_file.hpp"
 #include "upright/file_io.hpp"
+#include "upright/live_tuning_band.hpp"
 
 namespace upright {
 
@@ -16,6 +17,7 @@ DesignFile tuned_design_file(const RobotSpec& spec, const TuneResult& result, co
   design.spec_path = spec.source_path;
   design.spec_sha256 = spec.source_sha256;
   design.gains = result.gains;
+  design.live_tuning_bands = live_tuning_bands(spec, result.gains);
   design.metrics = result.metrics;
   return design;
 }

@@ -26,10 +26,11 @@ void add_failures(PlantMeasurement& m, const VerifiedRun& v) {
 }  // namespace
 
 fixedpoint::Generation tuned_generation(const RobotSpec& spec, const TuneResult& tuned, const GenerationSource& source) {
-  const std::string design_text = design_file_yaml(tuned_design_file(spec, tuned, source.tool_version));
-  return fixedpoint::generate(spec, tuned.gains, fixedpoint::design_generation_info(kDesignFileName, design_text,
-                                                                                    source.templates_dir,
-                                                                                    source.tool_version));
+  const DesignFile design = tuned_design_file(spec, tuned, source.tool_version);
+  return fixedpoint::generate(spec, tuned.gains,
+                              fixedpoint::design_generation_info(kDesignFileName, design_file_yaml(design),
+                                                                 source.templates_dir, source.tool_version),
+                              design.live_tuning_bands);
 }
 
 PlantMeasurement summarise(const std::vector<VerifiedRun>& runs, PlantLevel level) {

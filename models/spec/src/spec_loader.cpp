@@ -268,6 +268,8 @@ void read_controller(Mapping m, ControllerSpec& c) {
   c.structure = s == "cascade_with_motor_speed_pid" ? ControllerStructure::cascade_with_motor_speed_pid
                                                     : ControllerStructure::cascade;
   c.filter_time_constant_s = m.number("filter_time_constant_s", u::s, Bounds::between(0.01, 10.0));
+  if (m.has("live_tuning_band") && m.choice("live_tuning_band", {"margins", "proved_range"}) == "proved_range")
+    c.live_tuning_band = LiveTuningBand::proved_range;
   read_limits(m.mapping("limits"), c.limits);
 }
 

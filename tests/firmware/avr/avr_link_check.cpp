@@ -20,6 +20,9 @@
 
 using namespace upright::fw;
 
+// The program's band check (the firmware's is controller_pid_in_band).
+bool upright::fw::msp_accepts_pid(const MspPid&) { return true; }
+
 namespace {
 
 struct EepromStore {

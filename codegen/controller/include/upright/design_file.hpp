@@ -35,12 +35,24 @@ struct TuneMetrics {
   double tuning_time_s = 0;
 };
 
+// The SET_PID percentages of a run-time gain's tuned value the firmware
+// accepts (upright/live_tuning_band.hpp).
+struct GainBand {
+  std::string gain;            // a CascadeGains field: speed_kp, speed_ki, angle_kp, angle_ki, angle_kd
+  int low_percent = 0;
+  int high_percent = 0;
+};
+// The run-time gains, in the order the design file lists their bands.
+inline const char* const kRuntimeGainNames[] = {"speed_kp", "speed_ki", "angle_kp", "angle_ki", "angle_kd"};
+
 struct DesignFile {
   std::string tool_version;
   std::string robot;
   std::string spec_path;
   std::string spec_sha256;
   CascadeGains gains;
+  // Empty in a design tuned before bands existed: the whole proved range.
+  std::vector<GainBand> live_tuning_bands;
   TuneMetrics metrics;
 };
 

@@ -81,6 +81,10 @@ struct RuntimeGain {
   int shift = 0;
   double si_per_k = 0;     // the real gain one unit of k represents
   std::string form = "wide";  // how its product is formed: wide, half or narrow (ProductForm)
+  // The SET_PID percentages the firmware accepts (the design's live-tuning
+  // band); 0 .. max_gain_percent without one.
+  int low_percent = 0;
+  int high_percent = 0;
 };
 
 // How the generated code forms a gain's product of an int32 value x (the

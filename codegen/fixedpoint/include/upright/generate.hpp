@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "upright/controller_design.hpp"
+#include "upright/design_file.hpp"
 #include "upright/fixed_point_plan.hpp"
 #include "upright/spec.hpp"
 
@@ -43,8 +44,11 @@ std::filesystem::path static_source(const std::filesystem::path& templates_dir);
 // C identifier of a robot name ("seed-robot" -> "seed_robot").
 std::string robot_identifier(const std::string& robot);
 
-// Analyses and renders; throws FixedPointError, or std::runtime_error for a missing template.
-Generation generate(const RobotSpec& spec, const CascadeGains& gains, const GenerationInfo& info);
+// Analyses and renders; throws FixedPointError, or std::runtime_error for a
+// missing template. Without live-tuning bands (a design tuned before them),
+// SET_PID may set each run-time gain over the whole proved range.
+Generation generate(const RobotSpec& spec, const CascadeGains& gains, const GenerationInfo& info,
+                    const std::vector<GainBand>& live_tuning_bands = {});
 
 // Writes the files into out_dir through a temporary sibling folder and a
 // rename; other files already in out_dir (design.yaml, report.html) are kept.

@@ -82,6 +82,7 @@ struct ReportData {
   std::string spec_summary;            // upright check's text
   std::string achievable;              // after a failed tune: what can be met (upright/achievable.hpp's table)
   std::vector<NamedValue> gains;
+  std::vector<NamedValue> live_tuning_bands;  // per run-time gain: the SET_PID percentages accepted
   std::optional<Margins> margins;
   std::vector<BodePoint> bode;
   std::vector<RequirementRow> requirements;

@@ -133,7 +133,9 @@ class ResponseAccumulator {
 
 class ClosedLoop {
  public:
+  // The loop refers to `plant`, which must outlive it.
   ClosedLoop(const LoopPlant& plant, const ControllerDesign& design);
+  ClosedLoop(LoopPlant&& plant, const ControllerDesign& design) = delete;
 
   double spectral_radius() const;
   std::vector<std::complex<double>> eigenvalues() const;

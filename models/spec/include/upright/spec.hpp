@@ -153,8 +153,15 @@ struct ControllerLimits {
   double max_wheel_accel_rad_s2 = 0;
 };
 
+// Which SET_PID percentages of each run-time gain the firmware accepts:
+// those within which the loop keeps the spec's margins at every corner
+// (upright::live_tuning_bands), or, for experiments, the whole range the
+// fixed-point code is proved over.
+enum class LiveTuningBand { margins, proved_range };
+
 struct ControllerSpec {
   ControllerStructure structure = ControllerStructure::cascade;
+  LiveTuningBand live_tuning_band = LiveTuningBand::margins;
   double filter_time_constant_s = 0;  // complementary filter; the tuner's starting point
   ControllerLimits limits;
 };
