@@ -12,7 +12,7 @@ set(UPRIGHT_FIRMWARE_LOGIC_SOURCES
   protocol/msp_parser.cpp protocol/msp_encoder.cpp protocol/msp_messages.cpp protocol/msp_service.cpp
   safety/health_monitor.cpp safety/supervisor.cpp safety/link_watchdog.cpp safety/battery_monitor.cpp
   safety/led_pattern.cpp
-  storage/crc16.cpp storage/tuned_params.cpp
+  storage/crc16.cpp storage/tuned_params.cpp storage/blackbox.cpp
   motion/step_rate.cpp
 )
 list(TRANSFORM UPRIGHT_FIRMWARE_LOGIC_SOURCES PREPEND ${CMAKE_CURRENT_LIST_DIR}/)

@@ -8,6 +8,8 @@ add_library(upright_avr_build
   src/firmware_build.cpp
   src/verification_stamp.cpp)
 target_include_directories(upright_avr_build PUBLIC include)
+# The blackbox's sizing (firmware/storage/blackbox.hpp, header-only constants) for the build's report.
+target_include_directories(upright_avr_build PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
 target_link_libraries(upright_avr_build PUBLIC upright_spec PRIVATE upright_fixedpoint upright_mustache fmt::fmt)
 target_compile_definitions(upright_avr_build PRIVATE UPRIGHT_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware"
   UPRIGHT_AVR_TOOLCHAIN="${PROJECT_SOURCE_DIR}/cmake/avr-toolchain.cmake" UPRIGHT_CMAKE_COMMAND="${CMAKE_COMMAND}")

@@ -20,6 +20,7 @@
 #include "safety/led_pattern.hpp"
 #include "safety/link_watchdog.hpp"
 #include "safety/supervisor.hpp"
+#include "storage/blackbox.hpp"
 #include "storage/tuned_params.hpp"
 #include "upright_firmware_config.hpp"
 
@@ -72,6 +73,22 @@ MspTelemetry g_telemetry;
 MspRequests g_requests;
 TunedParams g_params;
 
+#if UPRIGHT_CONFIG_DC_MOTOR
+const uint8_t kBlackboxActuator = kBlackboxDcMotor;
+const uint16_t kBlackboxMotorFullScale = kPwmResolutionCounts;
+#else
+const uint8_t kBlackboxActuator = kBlackboxStepper;
+const uint16_t kBlackboxMotorFullScale = kMaxStepRateHz;
+#endif
+const BlackboxScaling kBlackboxScaling = {blackbox_shift_to_fit(kMaxSpeedMmS, kBlackboxInt7Max),
+                                          blackbox_shift_to_fit(kMaxTurnDps, kBlackboxInt7Max),
+                                          blackbox_shift_to_fit(kBlackboxMotorFullScale, kBlackboxInt12Max)};
+const BlackboxConfig kBlackboxConfig = {kBlackboxCapacity, kBlackboxStepsPerSample, kControlRateHz,
+                                        kBlackboxScaling, kBlackboxActuator, kBlackboxMotorFullScale,
+                                        kConfigId};
+uint8_t g_blackbox_ring[blackbox_data_bytes(kBlackboxCapacity)];
+Blackbox g_blackbox(kBlackboxConfig, g_blackbox_ring);
+
 uint8_t g_driver_fault;    // from set-up or recovery: absent, wrong WHO_AM_I
 uint8_t g_recovery_wait;
 uint8_t g_overrun_run;
@@ -79,6 +96,8 @@ uint16_t g_overruns;
 uint16_t g_busy_us;
 uint16_t g_tick;
 bool g_was_armed;
+bool g_was_enabled;
+DriveCommand g_drive;  // the drive command last given to the controller
 bool g_calibration_moved;
 ImuSample g_sample;
 ActuatorCommand g_pending;  // computed in the last step, applied at this tick
@@ -96,17 +115,26 @@ TunedParams default_params() {
 
 void refresh_telemetry();
 
+uint8_t read_blackbox(uint16_t offset, uint8_t length, uint8_t* out);
+
 void on_frame(void*, const MspFrame& frame) {
   refresh_telemetry();  // the first frame of a step brings it up to the last step's end
   uint8_t reply[kMspMaxFrame];
-  const uint8_t n = msp_respond(frame, g_telemetry, g_requests, reply, sizeof(reply));
+  uint8_t n;
+  MspBlackboxRead read;
+  if (msp_blackbox_read_request(frame, read)) {
+    uint8_t payload[kMspMaxPayload];
+    n = msp_blackbox_reply(read, payload, read_blackbox(read.offset, read.length, payload + 2), reply, sizeof(reply));
+  } else {
+    n = msp_respond(frame, g_telemetry, g_requests, reply, sizeof(reply));
+  }
   if (n != 0) uart_tx().push_all(reply, n);  // whole frames or nothing
 }
 
 // EEPROM writes take 3.4 ms per changed byte: only while disarmed, with the
 // watchdog fed between bytes.
 struct WatchedEepromStore {
-  EepromStore store;
+  EepromStore store = {g_eeprom.tuned_params};
   uint8_t read(uint16_t address) const { return store.read(address); }
   void write(uint16_t address, uint8_t value) {
     wdt_reset();
@@ -129,6 +157,10 @@ bool act_on_requests(bool armed) {
   if (g_requests.acc_calibration && !armed) {
     g_accel_calibration.start();
     g_requests.acc_calibration = false;
+  }
+  if (g_requests.blackbox_clear) {
+    g_blackbox.request_clear();
+    g_requests.blackbox_clear = false;
   }
   if (g_requests.eeprom_write && !armed) {
     WatchedEepromStore eeprom;
@@ -263,6 +295,14 @@ void refresh_telemetry() {
   }
   g_telemetry.attitude.pitch_decideg = g_step_end.tilt_decideg;
   g_telemetry.pid = g_params.pid;
+  MspBlackboxInfo& b = g_telemetry.blackbox_info;
+  b.state = g_blackbox.state();
+  b.stored = g_blackbox.stored() ? 1 : 0;
+  b.event_code = g_blackbox.stored_event_code();
+  b.samples = g_blackbox.stored_samples();
+  b.area_bytes = g_blackbox.area_bytes();
+  b.sample_rate_hz = static_cast<uint16_t>(kControlRateHz / kBlackboxStepsPerSample);
+  b.bytes_written = g_blackbox.bytes_written();
 }
 
 // The LED's pattern changes at most once a slot (2^kLedSlotShift steps) or
@@ -285,6 +325,43 @@ void update_led(bool armed) {
   }
 }
 
+// BLACKBOX_READ's bytes, straight from the EEPROM; none while a byte is
+// being written (a read would wait up to 3.3 ms, longer than a step).
+uint8_t read_blackbox(uint16_t offset, uint8_t length, uint8_t* out) {
+  const uint16_t area = g_blackbox.area_bytes();
+  if (offset >= area || !EepromStore::ready()) return 0;
+  if (length > area - offset) length = static_cast<uint8_t>(area - offset);
+  const EepromStore store = {g_eeprom.blackbox};
+  for (uint8_t i = 0; i < length; ++i) out[i] = store.read(static_cast<uint16_t>(kBlackboxAddress + offset + i));
+  return length;
+}
+
+// The step's sample into the blackbox when one is due; the record's EEPROM
+// write, a byte per step and only with the motors off.
+void update_blackbox(const ActuatorCommand& command, bool armed, bool enabled, bool read_ok) {
+  if (g_was_enabled && !enabled) g_blackbox.note_event(g_supervisor.fault_code());
+  g_was_enabled = enabled;
+  if (g_blackbox.step_due()) {
+    BlackboxSample s;
+    s.tilt_decideg = command.tilt_decideg;
+    s.gyro_pitch = g_sample.gyro[1];
+    s.accel_x = g_sample.accel[0];
+    s.accel_z = g_sample.accel[2];
+    s.speed_mm_s = g_drive.speed_mm_s;
+    s.turn_dps = g_drive.turn_dps;
+    s.motor_left = actuators_commanded_left();
+    s.motor_right = actuators_commanded_right();
+    s.fault_code = g_supervisor.fault_code();
+    s.flags = static_cast<uint8_t>((armed ? kBlackboxArmed : 0) | (enabled ? kBlackboxMotorsOn : 0) |
+                                   (read_ok ? kBlackboxFreshSample : 0));
+    g_blackbox.keep(s);
+  }
+  if (!enabled && g_blackbox.wants_write() && EepromStore::ready()) {
+    EepromStore eeprom = {g_eeprom.blackbox};
+    g_blackbox.write_next(eeprom, kBlackboxAddress);
+  }
+}
+
 void serve_link() {
   msp_poll(uart_rx(), g_parser, kMaxRxBytesPerStep, on_frame, 0, kMaxFramesPerStep);
   uart_kick();
@@ -299,6 +376,8 @@ void robot_init() {
   WatchedEepromStore eeprom;
   load_tuned_params(eeprom, kConfigId, default_params(), g_params);
   controller_set_pid(g_params.pid);  // the stored gains, or the generated defaults
+  const EepromStore blackbox_eeprom = {g_eeprom.blackbox};
+  g_blackbox.load(blackbox_eeprom, kBlackboxAddress);
   g_telemetry.ident.version = 230;     // MultiWii 2.3 protocol level, as EZ-GUI expects
   g_telemetry.ident.multitype = 3;     // QUADX: what BalancingWii reports
   g_telemetry.ident.msp_version = 0;
@@ -353,7 +432,8 @@ void robot_step(uint8_t missed_ticks) {
   int32_t wheel_left, wheel_right;
   actuators_wheels(wheel_left, wheel_right);
   if (read_ok) {
-    command = controller_step(g_sample, g_params.accel_zero, wheel_left, wheel_right, drive_command(received));
+    g_drive = drive_command(received);
+    command = controller_step(g_sample, g_params.accel_zero, wheel_left, wheel_right, g_drive);
   }
   const SupervisorInputs in = {sensor_fault, system_fault(battery_low), g_gyro_calibration.done(),
                                command.tilt_decideg, moving(g_sample)};
@@ -370,6 +450,7 @@ void robot_step(uint8_t missed_ticks) {
   g_pending = command;
   g_pending_enabled = enabled;
 
+  update_blackbox(command, armed, enabled, read_ok);
   update_led(armed);
   ++g_tick;
   keep_step_end(command, armed);

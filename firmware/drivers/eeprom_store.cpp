@@ -2,6 +2,6 @@
 
 namespace upright { namespace fw {
 
-uint8_t g_eeprom_area[kTunedParamsAddress + kTunedParamsBytes + kRecordHeaderBytes + kRecordCrcBytes] EEMEM;
+EepromAreas g_eeprom EEMEM;
 
 }}  // namespace upright::fw

@@ -36,6 +36,10 @@ enum MspCommand : uint8_t {
   kMspSetPid = 202,
   kMspAccCalibration = 205,
   kMspEepromWrite = 250,
+  // The blackbox (storage/blackbox.hpp; 70-79 are free in MultiWii 2.3).
+  kMspBlackboxInfo = 70,
+  kMspBlackboxRead = 71,
+  kMspBlackboxClear = 72,
 };
 
 // A received frame. payload points into the parser's window and is valid only

@@ -108,4 +108,40 @@ bool msp_parse(const uint8_t* in, uint8_t length, MspPid& m) {
   return true;
 }
 
+uint8_t msp_serialize(const MspBlackboxInfo& m, uint8_t* out) {
+  out[0] = m.state;
+  out[1] = m.stored;
+  out[2] = m.event_code;
+  out[3] = m.samples;
+  put_u16(out + 4, m.area_bytes);
+  put_u16(out + 6, m.sample_rate_hz);
+  put_u16(out + 8, m.bytes_written);
+  return kMspBlackboxInfoSize;
+}
+
+bool msp_parse(const uint8_t* in, uint8_t length, MspBlackboxInfo& m) {
+  if (length != kMspBlackboxInfoSize) return false;
+  m.state = in[0];
+  m.stored = in[1];
+  m.event_code = in[2];
+  m.samples = in[3];
+  m.area_bytes = get_u16(in + 4);
+  m.sample_rate_hz = get_u16(in + 6);
+  m.bytes_written = get_u16(in + 8);
+  return true;
+}
+
+uint8_t msp_serialize(const MspBlackboxRead& m, uint8_t* out) {
+  put_u16(out, m.offset);
+  out[2] = m.length;
+  return kMspBlackboxReadSize;
+}
+
+bool msp_parse(const uint8_t* in, uint8_t length, MspBlackboxRead& m) {
+  if (length != kMspBlackboxReadSize) return false;
+  m.offset = get_u16(in);
+  m.length = in[2];
+  return true;
+}
+
 }}  // namespace upright::fw

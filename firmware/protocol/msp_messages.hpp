@@ -80,6 +80,34 @@ struct MspPid {
 };
 const uint8_t kMspPidSize = 30;
 
+// 70 BLACKBOX_INFO: 10 bytes.
+struct MspBlackboxInfo {
+  uint8_t state;           // BlackboxState: 0 recording, 1 frozen, 2 writing to EEPROM
+  uint8_t stored;          // 1: a complete record is in EEPROM
+  uint8_t event_code;      // the stored record's fault code (0: none stored)
+  uint8_t samples;         // the stored record's valid samples
+  uint16_t area_bytes;     // BLACKBOX_READ's offsets run from 0 to this
+  uint16_t sample_rate_hz;
+  uint16_t bytes_written;  // of the write in progress (or the last one)
+};
+const uint8_t kMspBlackboxInfoSize = 10;
+
+// 71 BLACKBOX_READ: the request is the offset (2 bytes) and a length (1
+// byte, at most kMspBlackboxChunkBytes); the reply is the offset and the
+// bytes of the EEPROM area from there (fewer at its end). An error reply
+// while an EEPROM byte is being written: ask again.
+struct MspBlackboxRead {
+  uint16_t offset;
+  uint8_t length;
+};
+const uint8_t kMspBlackboxReadSize = 3;
+const uint8_t kMspBlackboxChunkBytes = kMspMaxPayload - 2;
+
+uint8_t msp_serialize(const MspBlackboxInfo& m, uint8_t* out);
+uint8_t msp_serialize(const MspBlackboxRead& m, uint8_t* out);
+bool msp_parse(const uint8_t* payload, uint8_t length, MspBlackboxInfo& m);
+bool msp_parse(const uint8_t* payload, uint8_t length, MspBlackboxRead& m);
+
 uint8_t msp_serialize(const MspIdent& m, uint8_t* out);
 uint8_t msp_serialize(const MspStatus& m, uint8_t* out);
 uint8_t msp_serialize(const MspRawImu& m, uint8_t* out);

@@ -27,7 +27,7 @@ const uint8_t kRecordMagic1 = 'p';
 const uint8_t kRecordHeaderBytes = 6;
 const uint8_t kRecordCrcBytes = 2;
 
-inline uint16_t record_size(uint8_t payload_length) {
+constexpr uint16_t record_size(uint8_t payload_length) {
   return static_cast<uint16_t>(kRecordHeaderBytes + payload_length + kRecordCrcBytes);
 }
 
@@ -45,19 +45,57 @@ struct RecordKey {
   uint16_t config_id;
 };
 
+// One record, byte by byte in address order: save_record's writer, and the
+// blackbox's, which writes one byte per control step (an EEPROM byte takes
+// 3.3 ms, longer than a step) while the control loop runs.
+class RecordStream {
+ public:
+  void start(const RecordKey& key, uint8_t length) {
+    header_[0] = kRecordMagic0;
+    header_[1] = kRecordMagic1;
+    header_[2] = key.layout_version;
+    header_[3] = static_cast<uint8_t>(key.config_id);
+    header_[4] = static_cast<uint8_t>(key.config_id >> 8);
+    header_[5] = length;
+    length_ = length;
+    at_ = 0;
+    crc_ = kCrc16Initial;
+  }
+  bool done() const { return at_ >= record_size(length_); }
+  // Where the next byte goes, from the record's start.
+  uint16_t offset() const { return at_; }
+  // Whether the next byte is a payload byte (next() then needs it).
+  bool wants_payload() const { return at_ >= kRecordHeaderBytes && at_ < payload_end(); }
+  // The next byte of the record; payload_byte is used only when wants_payload().
+  uint8_t next(uint8_t payload_byte) {
+    const uint16_t at = at_++;
+    if (at < kRecordHeaderBytes) return crc_byte(header_[at]);
+    if (at < payload_end()) return crc_byte(payload_byte);
+    return at == payload_end() ? static_cast<uint8_t>(crc_) : static_cast<uint8_t>(crc_ >> 8);
+  }
+
+ private:
+  uint16_t payload_end() const { return static_cast<uint16_t>(kRecordHeaderBytes + length_); }
+  uint8_t crc_byte(uint8_t b) {
+    crc_ = crc16_update(crc_, b);
+    return b;
+  }
+  uint8_t header_[kRecordHeaderBytes];
+  uint8_t length_;
+  uint16_t at_;
+  uint16_t crc_;
+};
+
 template <class Store>
 void save_record(Store& store, uint16_t address, const RecordKey& key, const uint8_t* payload,
                  uint8_t length) {
-  uint8_t header[kRecordHeaderBytes] = {
-      kRecordMagic0, kRecordMagic1, key.layout_version, static_cast<uint8_t>(key.config_id),
-      static_cast<uint8_t>(key.config_id >> 8), length};
-  uint16_t crc = crc16(header, kRecordHeaderBytes);
-  crc = crc16(payload, length, crc);
-  uint16_t at = address;
-  for (uint8_t i = 0; i < kRecordHeaderBytes; ++i) store.write(at++, header[i]);
-  for (uint8_t i = 0; i < length; ++i) store.write(at++, payload[i]);
-  store.write(at++, static_cast<uint8_t>(crc));
-  store.write(at, static_cast<uint8_t>(crc >> 8));
+  RecordStream stream;
+  stream.start(key, length);
+  while (!stream.done()) {
+    const uint16_t at = stream.offset();
+    const uint8_t payload_byte = stream.wants_payload() ? payload[at - kRecordHeaderBytes] : 0;
+    store.write(static_cast<uint16_t>(address + at), stream.next(payload_byte));
+  }
 }
 
 // Reads the record into payload (length bytes) and checks it. On any status

@@ -16,6 +16,7 @@ add_executable(upright_firmware_tests
   msp_protocol_test.cpp
   safety_test.cpp
   storage_test.cpp
+  blackbox_test.cpp
   step_rate_test.cpp
 )
 target_link_libraries(upright_firmware_tests PRIVATE upright_firmware_logic GTest::gtest_main)

@@ -36,6 +36,20 @@ gtest_discover_tests(upright_pil_drive_tests PROPERTIES LABELS "pil;closed_loop"
 gtest_discover_tests(upright_pil_equivalence_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 gtest_discover_tests(upright_pil_live_tuning_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 gtest_discover_tests(upright_pil_faults_tests PROPERTIES LABELS "fault" TIMEOUT 120)
+# The blackbox after two fault cases and a power cycle, downloaded in-process
+# and through a pty by `upright blackbox` (labels pil and fault).
+add_executable(upright_pil_blackbox_tests test_pil_blackbox.cpp)
+add_dependencies(upright_pil_blackbox_tests upright_pil_seed_firmware upright)
+target_link_libraries(upright_pil_blackbox_tests PRIVATE upright_board upright_faults upright_spec upright_groundstation upright_avr_build
+                      GTest::gtest_main)
+target_compile_definitions(upright_pil_blackbox_tests PRIVATE
+  UPRIGHT_SEED_SPEC="${PROJECT_SOURCE_DIR}/models/seed-robot.yaml"
+  UPRIGHT_SEED_FIRMWARE="${_seed_elf}"
+  UPRIGHT_SEED_FIRMWARE_CONFIG="${_seed_build}/config/upright_firmware_config.hpp"
+  UPRIGHT_EXE="$<TARGET_FILE:upright>"
+  UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/blackbox")
+gtest_discover_tests(upright_pil_blackbox_tests PROPERTIES LABELS "pil;fault" TIMEOUT 300)
+
 # The fault matrix on a robot that arms a second later than the seed: the DC
 # robot at a 125 Hz control rate (its 256 calibration samples then take
 # 2.05 s, past the battery monitor's 1 s verdict) with the link at 38,400 baud

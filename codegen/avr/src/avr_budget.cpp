@@ -3,6 +3,7 @@
 #include <cxxabi.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <functional>
 #include <map>
@@ -212,6 +213,25 @@ SectionSizes parse_size_sections(const std::string& out) {
     if (name == ".eeprom") s.eeprom = size;
   }
   return s;
+}
+
+long ram_symbol_bytes(const std::string& out, const std::string& part) {
+  constexpr unsigned long kRamBase = 0x800000, kEepromBase = 0x810000;
+  long bytes = 0;
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream l(line);
+    std::string address, size, type;
+    if (!(l >> address >> size >> type)) continue;  // symbols without a size
+    std::string name;
+    std::getline(l, name);
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+    const unsigned long at = std::stoul(address, nullptr, 16);
+    if (name.find(part) != std::string::npos && at >= kRamBase && at < kEepromBase)
+      bytes += std::stol(size, nullptr, 16);
+  }
+  return bytes;
 }
 
 StackReport analyse_stack(const std::string& disassembly, const std::string& relocations) {

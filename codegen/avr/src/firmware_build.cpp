@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "storage/blackbox.hpp"
 #include "upright/firmware_config.hpp"
 #include "upright/run_command.hpp"
 #include "upright/step_failure.hpp"
@@ -125,6 +126,11 @@ FirmwareBuild build_firmware(const RobotSpec& spec, const FirmwareFolders& folde
   b.sizes = parse_size_sections(tool_output("avr-size -A " + shell_quote(b.elf)));
   b.stack = analyse_stack(tool_output("avr-objdump -d " + shell_quote(b.elf)),
                           tool_output("avr-readelf -rW " + shell_quote(b.elf)));
+  // The blackbox's RAM from its symbols; its EEPROM area, inside the one
+  // EEPROM object after the tuned parameters, from the firmware's own sizing.
+  b.blackbox_ram = ram_symbol_bytes(tool_output("avr-nm -S -C --defined-only " + shell_quote(b.elf)), "blackbox");
+  b.blackbox_eeprom =
+      fw::blackbox_area_bytes(fw::blackbox_capacity(static_cast<std::uint16_t>(spec.mcu.control_rate_hz)));
   b.flash_limit = spec.mcu.flash_bytes - spec.mcu.bootloader_bytes;
   b.bootloader = spec.mcu.bootloader_bytes;
   b.ram_limit = spec.mcu.ram_bytes;
@@ -132,22 +138,34 @@ FirmwareBuild build_firmware(const RobotSpec& spec, const FirmwareFolders& folde
   return b;
 }
 
+// The project's goals (issue 17, with the blackbox): flash and static RAM
+// well inside the chip's, and the stack's worst case this far from the
+// static RAM.
+constexpr long kFlashGoalBytes = 20480;
+constexpr long kStaticRamGoalBytes = 1536;
+constexpr long kStackHeadroomGoalBytes = 256;
+
 void check_firmware_budgets(const FirmwareBuild& b, std::ostream& out) {
   const StackReport& s = b.stack;
+  const long stack_limit = b.ram_limit - b.sizes.static_ram();
   std::string path;
   for (size_t i = 0; i < s.main_path.size() && i < 4; ++i) path += (i ? " > " : "") + s.main_path[i];
   const bool ok = print_budgets(
       {
-          {"flash", b.sizes.flash(), b.flash_limit, 16384,
+          {"flash", b.sizes.flash(), b.flash_limit, kFlashGoalBytes,
            fmt::format("(.text {} + .data {}; {} B bootloader reserved)", b.sizes.text, b.sizes.data, b.bootloader)},
-          {"RAM", b.sizes.static_ram(), b.ram_limit, 1024,
+          {"RAM", b.sizes.static_ram(), b.ram_limit, kStaticRamGoalBytes,
            fmt::format("static (.data {} + .bss {} + .noinit {})", b.sizes.data, b.sizes.bss, b.sizes.noinit)},
-          {"stack", s.worst_bytes, b.ram_limit - b.sizes.static_ram(), 0,
-           fmt::format("worst (main {} B: {} ...; interrupt {} B: {})", s.main_bytes, path, s.interrupt_bytes,
-                       s.worst_interrupt)},
-          {"EEPROM", b.sizes.eeprom, b.eeprom_limit, 0, "(tuned-parameter record)"},
+          {"stack", s.worst_bytes, stack_limit, stack_limit - kStackHeadroomGoalBytes,
+           fmt::format("worst (main {} B: {} ...; interrupt {} B: {}); {} B headroom", s.main_bytes, path,
+                       s.interrupt_bytes, s.worst_interrupt, stack_limit - s.worst_bytes)},
+          {"EEPROM", b.sizes.eeprom, b.eeprom_limit, 0,
+           fmt::format("(tuned-parameter record at 0, {} B; blackbox {} B)", b.sizes.eeprom - b.blackbox_eeprom,
+                       b.blackbox_eeprom)},
       },
       out);
+  out << fmt::format("  blackbox RAM {} B, EEPROM {} B  (0.5 s ring and its state; its records in EEPROM)\n",
+                     b.blackbox_ram, b.blackbox_eeprom);
   if (!s.bounded)
     throw StepFailure(FailureKind::check_failed, "upright build: the stack depth has no static bound: " + s.problem);
   if (!ok) throw StepFailure(FailureKind::check_failed, "upright build: " + b.robot + ": a memory budget is exceeded");

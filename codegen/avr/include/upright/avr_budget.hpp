@@ -30,6 +30,12 @@ struct SectionSizes {
 // From the output of `avr-size -A file.elf`.
 SectionSizes parse_size_sections(const std::string& avr_size_output);
 
+// The RAM bytes of the symbols whose demangled names contain `part` (lower
+// case; the names compared in lower case), from
+// the output of `avr-nm -S -C --defined-only file.elf` (RAM is at 0x800000
+// in the ELF, EEPROM at 0x810000).
+long ram_symbol_bytes(const std::string& avr_nm_output, const std::string& part);
+
 struct StackReport {
   long main_bytes = 0;                // main's deepest path, with its return address
   std::vector<std::string> main_path; // demangled, outermost first

@@ -23,6 +23,8 @@ struct FirmwareBuild {
   std::string config_header;  // the rendered upright_firmware_config.hpp
   SectionSizes sizes;
   StackReport stack;
+  long blackbox_ram = 0;      // firmware/storage/blackbox.hpp's ring and state
+  long blackbox_eeprom = 0;   // its records' area
   long flash_limit = 0, bootloader = 0, ram_limit = 0, eeprom_limit = 0;
 };
 
