@@ -7,6 +7,7 @@
 #include <array>
 #include <vector>
 
+#include "protocol/msp_service.hpp"
 #include "storage/blackbox.hpp"
 
 namespace upright::fw {
@@ -169,6 +170,56 @@ TEST(Blackbox, FewerSamplesThanItsCapacityBeforeTheEvent) {
   ArrayStore store;
   write_all(box, store);
   EXPECT_EQ(box.stored_samples(), 9);
+}
+
+}  // namespace
+}  // namespace upright::fw
+
+namespace upright::fw {
+namespace {
+
+MspFrame request(uint8_t command, const std::vector<uint8_t>& payload) {
+  return MspFrame{kMspRequest, command, static_cast<uint8_t>(payload.size()), payload.data()};
+}
+
+// The bytes of a frame the service wrote: direction, length, command, payload.
+struct Written {
+  uint8_t direction, length, command;
+  std::vector<uint8_t> payload;
+};
+Written written(const uint8_t* frame, uint8_t n) {
+  return {frame[2], frame[3], frame[4], std::vector<uint8_t>(frame + 5, frame + n - 1)};
+}
+
+TEST(BlackboxMsp, InfoAndClearGoThroughTheServiceReadThroughItsOwnPair) {
+  MspTelemetry telemetry = MspTelemetry();
+  telemetry.blackbox_info = {2, 1, 7, 50, 648, 100, 321};
+  MspRequests requests = MspRequests();
+  uint8_t reply[kMspMaxFrame];
+  const std::vector<uint8_t> none;
+  const Written info = written(reply, msp_respond(request(kMspBlackboxInfo, none), telemetry, requests, reply,
+                                                  sizeof(reply)));
+  EXPECT_EQ(info.direction, kMspReply);
+  EXPECT_EQ(info.payload, (std::vector<uint8_t>{2, 1, 7, 50, 0x88, 0x02, 100, 0, 0x41, 0x01}));
+  msp_respond(request(kMspBlackboxClear, none), telemetry, requests, reply, sizeof(reply));
+  EXPECT_TRUE(requests.blackbox_clear);
+
+  MspBlackboxRead read;
+  EXPECT_FALSE(msp_blackbox_read_request(request(kMspBlackboxRead, {0, 1}), read));      // 2 bytes, not 3
+  EXPECT_FALSE(msp_blackbox_read_request(request(kMspBlackboxRead, {0, 1, 31}), read));  // beyond 30
+  ASSERT_TRUE(msp_blackbox_read_request(request(kMspBlackboxRead, {0x2C, 0x01, 30}), read));
+  EXPECT_EQ(read.offset, 300);
+  uint8_t payload[kMspMaxPayload];
+  for (uint8_t i = 0; i < 30; ++i) payload[2 + i] = static_cast<uint8_t>(i + 1);
+  const Written chunk = written(reply, msp_blackbox_reply(read, payload, 30, reply, sizeof(reply)));
+  EXPECT_EQ(chunk.direction, kMspReply);
+  EXPECT_EQ(chunk.command, kMspBlackboxRead);
+  ASSERT_EQ(chunk.payload.size(), 32u);  // kMspMaxPayload: the offset and 30 bytes
+  EXPECT_EQ(chunk.payload[0], 0x2C);
+  EXPECT_EQ(chunk.payload[31], 30);
+  const Written busy = written(reply, msp_blackbox_reply(read, payload, 0, reply, sizeof(reply)));
+  EXPECT_EQ(busy.direction, kMspError);
+  EXPECT_TRUE(busy.payload.empty());
 }
 
 }  // namespace

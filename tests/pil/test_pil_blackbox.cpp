@@ -82,7 +82,7 @@ FaultedRun run_case(const std::string& name) {
   s.options.seconds += kWriteAllowance_s;
   s.options.stop_when_fallen = false;
   s.options.profile_functions = {"upright::fw::Blackbox::step_due", "upright::fw::Blackbox::keep",
-                                 "upright::fw::robot_step"};
+                                 "upright::fw::robot_step", "eeprom_update_byte"};
   PilBoard board(s.board_spec, seed_firmware(), s.options);
   board.run_until(s.options.seconds);
   FaultedRun f;
@@ -233,12 +233,16 @@ void expect_record_of(const std::string& name, int fault_code) {
   const FunctionProfile& due = faulted.run.profiles.at(0);
   const FunctionProfile& keep = faulted.run.profiles.at(1);
   const FunctionProfile& step = faulted.run.profiles.at(2);
+  const FunctionProfile& eeprom_byte = faulted.run.profiles.at(3);
   const double period_cycles = context().spec.mcu.cycles_per_control_period();
   std::printf("%s: cycles: step_due mean %.1f max %llu, keep mean %.1f max %llu (%.1f per step), robot_step max %llu "
-              "of %.0f\n",
+              "of %.0f; EEPROM bytes written %llu, eeprom_update_byte max %llu\n",
               name.c_str(), due.mean_cycles, static_cast<unsigned long long>(due.max_cycles), keep.mean_cycles,
               static_cast<unsigned long long>(keep.max_cycles), due.mean_cycles + keep.mean_cycles / 5,
-              static_cast<unsigned long long>(step.max_cycles), period_cycles);
+              static_cast<unsigned long long>(step.max_cycles), period_cycles,
+              static_cast<unsigned long long>(eeprom_byte.calls), static_cast<unsigned long long>(eeprom_byte.max_cycles));
+  // The whole record went through the byte writer (the info record's magic spoilt first).
+  EXPECT_EQ(eeprom_byte.calls, 649u) << name;
   EXPECT_GT(keep.calls, 50u);
   EXPECT_LT(due.mean_cycles + keep.mean_cycles / r.steps_per_sample, 150.0) << name;
   EXPECT_LT(step.max_cycles, period_cycles) << name;
