@@ -128,48 +128,50 @@ TEST(Blackbox, FreezesAtTheFirstSampleAfterTheEventAndWritesAByteACall) {
   }
 }
 
-TEST(Blackbox, AWriteCutShortLeavesNoRecordThatLoads) {
-  std::vector<uint8_t> ring(blackbox_data_bytes(kCapacity));
-  Blackbox first(kConfig, ring.data());
-  run(first, 400, 300);
+// A blackbox and its EEPROM, and the same EEPROM after a power cycle.
+class BlackboxStore : public ::testing::Test {
+ protected:
+  Blackbox powered_again() {
+    Blackbox b(kConfig, ring.data());
+    b.load(store, 0);
+    return b;
+  }
+  std::vector<uint8_t> ring = std::vector<uint8_t>(blackbox_data_bytes(kCapacity));
+  Blackbox box{kConfig, ring.data()};
   ArrayStore store;
-  write_all(first, store);
+};
+
+TEST_F(BlackboxStore, AWriteCutShortLeavesNoRecordThatLoads) {
+  run(box, 400, 300);
+  write_all(box, store);
+  EXPECT_TRUE(powered_again().stored());
   // A second event, its write cut after 100 bytes (a power loss).
-  run(first, 400, 100);
-  for (int i = 0; i < 100; ++i) first.write_next(store, 0);
-  Blackbox after_power_cycle(kConfig, ring.data());
-  after_power_cycle.load(store, 0);
-  EXPECT_FALSE(after_power_cycle.stored());
+  run(box, 400, 100);
+  for (int i = 0; i < 100; ++i) box.write_next(store, 0);
+  EXPECT_FALSE(powered_again().stored());
 }
 
-TEST(Blackbox, ClearSpoilsTheStoredRecordAndRecordingGoesOn) {
-  std::vector<uint8_t> ring(blackbox_data_bytes(kCapacity));
-  Blackbox box(kConfig, ring.data());
+TEST_F(BlackboxStore, ClearSpoilsTheStoredRecordAndRecordingGoesOn) {
   run(box, 300, 250);
-  ArrayStore store;
   write_all(box, store);
-  Blackbox reloaded(kConfig, ring.data());
-  reloaded.load(store, 0);
+  Blackbox reloaded = powered_again();
   EXPECT_TRUE(reloaded.stored());
+  EXPECT_EQ(reloaded.stored_event_code(), 7);
   reloaded.request_clear();
   ASSERT_TRUE(reloaded.wants_write());
   reloaded.write_next(store, 0);
   EXPECT_FALSE(reloaded.wants_write());
   EXPECT_FALSE(reloaded.stored());
   EXPECT_EQ(reloaded.state(), kBlackboxRecording);
-  Blackbox again(kConfig, ring.data());
-  again.load(store, 0);
-  EXPECT_FALSE(again.stored());
+  EXPECT_FALSE(powered_again().stored());
 }
 
-TEST(Blackbox, FewerSamplesThanItsCapacityBeforeTheEvent) {
-  std::vector<uint8_t> ring(blackbox_data_bytes(kCapacity));
-  Blackbox box(kConfig, ring.data());
+TEST_F(BlackboxStore, FewerSamplesThanItsCapacityBeforeTheEvent) {
   run(box, 60, 40);  // samples at 0, 5, .. 40: nine
   EXPECT_EQ(box.state(), kBlackboxFrozen);
-  ArrayStore store;
   write_all(box, store);
   EXPECT_EQ(box.stored_samples(), 9);
+  EXPECT_EQ(powered_again().stored_samples(), 9);
 }
 
 }  // namespace

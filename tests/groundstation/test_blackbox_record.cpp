@@ -3,7 +3,10 @@
 // event, the CSV's header; a flipped byte and a cut-short image are refused
 // with the byte offset named, by the library and by `upright blackbox`
 // (exit 2, no CSV written).
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <stdlib.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -138,8 +141,15 @@ TEST(BlackboxRecord, ACutShortAreaIsRefusedAtItsEnd) {
 
 TEST(BlackboxRecord, AClearedAreaSaysNoRecord) {
   std::vector<std::uint8_t> area = written_area();
-  area[0] = 0xFF;
-  EXPECT_THROW(parse_blackbox(area, "x"), StepFailure);
+  area[0] = 0xFF;  // what BLACKBOX_CLEAR and the start of every write do
+  try {
+    parse_blackbox(area, "x");
+    FAIL() << "a cleared area decoded";
+  } catch (const StepFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("x: byte 0 of the blackbox area: the info record has no record magic"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 struct CommandRun {
@@ -188,6 +198,34 @@ TEST(BlackboxCommand, AnImageConvertsAndBadImagesExit2WithNothingWritten) {
                                          " --port /dev/nonexistent-robot");
   EXPECT_EQ(no_port.status, 2) << no_port.output;
   EXPECT_NE(no_port.output.find("/dev/nonexistent-robot"), std::string::npos) << no_port.output;
+  EXPECT_FALSE(fs::exists(csv));
+}
+
+// A port that is there but silent (a pty nobody serves: a robot switched
+// off, or at another baud): the command times out naming the port, exit 2;
+// a record from another spec's firmware: exit 1 with both config ids.
+TEST(BlackboxCommand, ASilentPortTimesOutAndAnotherConfigIdIsRefused) {
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  const std::string port = ::ptsname(master);
+  const fs::path csv = fs::path(UPRIGHT_TEST_OUTPUT_DIR) / "silent.csv";
+  fs::remove(csv);
+  const CommandRun silent = run_command(std::string(UPRIGHT_EXE) + " blackbox --timeout-s 0.3 --out " + csv.string() +
+                                        " --port " + port);
+  ::close(master);
+  EXPECT_EQ(silent.status, 2) << silent.output;
+  EXPECT_NE(silent.output.find(port + ": no answer to MSP command 70 within 0.3 s"), std::string::npos)
+      << silent.output;
+  EXPECT_FALSE(fs::exists(csv));
+
+  const CommandRun other = run_command(std::string(UPRIGHT_EXE) + " blackbox --out " + csv.string() + " --spec " +
+                                       UPRIGHT_SEED_SPEC + " --image " +
+                                       image_file("other.bin", written_area()).string());
+  EXPECT_EQ(other.status, 1) << other.output;
+  EXPECT_NE(other.output.find("config id is 0xBEEF"), std::string::npos) << other.output;
+  EXPECT_NE(other.output.find("seed-robot.yaml's is 0x"), std::string::npos) << other.output;
   EXPECT_FALSE(fs::exists(csv));
 }
 

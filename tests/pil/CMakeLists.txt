@@ -13,7 +13,7 @@ add_custom_target(upright_pil_seed_firmware
 add_dependencies(upright_pil_seed_firmware upright)
 set_property(GLOBAL PROPERTY upright_pil_seed_elf ${_seed_elf})
 
-foreach(_suite firmware faults held_start drive equivalence live_tuning)
+foreach(_suite firmware faults held_start drive equivalence live_tuning blackbox)
   add_executable(upright_pil_${_suite}_tests test_pil_${_suite}.cpp)
   add_dependencies(upright_pil_${_suite}_tests upright_pil_seed_firmware)
   target_link_libraries(upright_pil_${_suite}_tests PRIVATE upright_board upright_faults upright_spec GTest::gtest_main)
@@ -38,16 +38,10 @@ gtest_discover_tests(upright_pil_live_tuning_tests PROPERTIES LABELS "pil" TIMEO
 gtest_discover_tests(upright_pil_faults_tests PROPERTIES LABELS "fault" TIMEOUT 120)
 # The blackbox after two fault cases and a power cycle, downloaded in-process
 # and through a pty by `upright blackbox` (labels pil and fault).
-add_executable(upright_pil_blackbox_tests test_pil_blackbox.cpp)
-add_dependencies(upright_pil_blackbox_tests upright_pil_seed_firmware upright)
-target_link_libraries(upright_pil_blackbox_tests PRIVATE upright_board upright_faults upright_spec upright_groundstation upright_avr_build
-                      GTest::gtest_main)
-target_compile_definitions(upright_pil_blackbox_tests PRIVATE
-  UPRIGHT_SEED_SPEC="${PROJECT_SOURCE_DIR}/models/seed-robot.yaml"
-  UPRIGHT_SEED_FIRMWARE="${_seed_elf}"
-  UPRIGHT_SEED_FIRMWARE_CONFIG="${_seed_build}/config/upright_firmware_config.hpp"
-  UPRIGHT_EXE="$<TARGET_FILE:upright>"
-  UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/blackbox")
+target_link_libraries(upright_pil_blackbox_tests PRIVATE upright_groundstation upright_avr_build)
+add_dependencies(upright_pil_blackbox_tests upright)
+target_compile_definitions(upright_pil_blackbox_tests PRIVATE UPRIGHT_EXE="$<TARGET_FILE:upright>"
+                           UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/blackbox")
 gtest_discover_tests(upright_pil_blackbox_tests PROPERTIES LABELS "pil;fault" TIMEOUT 300)
 
 # The fault matrix on a robot that arms a second later than the seed: the DC
