@@ -42,7 +42,13 @@ target_link_libraries(upright_pil_blackbox_tests PRIVATE upright_groundstation u
 add_dependencies(upright_pil_blackbox_tests upright)
 target_compile_definitions(upright_pil_blackbox_tests PRIVATE UPRIGHT_EXE="$<TARGET_FILE:upright>"
                            UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/blackbox")
-gtest_discover_tests(upright_pil_blackbox_tests PROPERTIES LABELS "pil;fault" TIMEOUT 300)
+# gtest_discover_tests (CMake 3.25) flattens a list in PROPERTIES ("pil;fault"
+# becomes the label pil and a property named fault), so the two labels are
+# set by a script ctest includes after the discovered list.
+gtest_discover_tests(upright_pil_blackbox_tests TEST_LIST _blackbox_tests PROPERTIES TIMEOUT 300)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/blackbox_labels.cmake
+     "set_tests_properties(\${_blackbox_tests} PROPERTIES LABELS \"pil;fault\")\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/blackbox_labels.cmake)
 
 # The fault matrix on a robot that arms a second later than the seed: the DC
 # robot at a 125 Hz control rate (its 256 calibration samples then take
