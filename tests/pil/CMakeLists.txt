@@ -38,10 +38,14 @@ gtest_discover_tests(upright_pil_live_tuning_tests PROPERTIES LABELS "pil" TIMEO
 gtest_discover_tests(upright_pil_faults_tests PROPERTIES LABELS "fault" TIMEOUT 120)
 # The blackbox after two fault cases and a power cycle, downloaded in-process
 # and through a pty by `upright blackbox` (labels pil and fault).
+# The DC robot's firmware is the interrupt-cycle tests' (below).
 target_link_libraries(upright_pil_blackbox_tests PRIVATE upright_groundstation upright_avr_build)
-add_dependencies(upright_pil_blackbox_tests upright)
+add_dependencies(upright_pil_blackbox_tests upright upright_pil_dc_firmware)
 target_compile_definitions(upright_pil_blackbox_tests PRIVATE UPRIGHT_EXE="$<TARGET_FILE:upright>"
-                           UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/blackbox")
+                           UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/blackbox"
+                           UPRIGHT_DC_SPEC="${PROJECT_SOURCE_DIR}/models/dc-encoder-robot.yaml"
+                           UPRIGHT_DC_FIRMWARE="${CMAKE_CURRENT_BINARY_DIR}/avr/dc-encoder-robot/cmake/upright_firmware.elf"
+                           UPRIGHT_DC_FIRMWARE_CONFIG="${CMAKE_CURRENT_BINARY_DIR}/avr/dc-encoder-robot/config/upright_firmware_config.hpp")
 # gtest_discover_tests (CMake 3.25) flattens a list in PROPERTIES ("pil;fault"
 # becomes the label pil and a property named fault), so the two labels are
 # set by a script ctest includes after the discovered list.

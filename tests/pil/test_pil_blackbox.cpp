@@ -32,15 +32,22 @@ namespace {
 using groundstation::BlackboxRecord;
 using groundstation::BlackboxSample;
 
-const faults::FaultContext& context() {
+const faults::FaultContext& seed() {
   static const faults::FaultContext c{seed_spec(), seed_firmware(),
                                       faults::FirmwareConstants::from_header(UPRIGHT_SEED_FIRMWARE_CONFIG)};
   return c;
 }
 
-faults::PilSetup case_setup(const std::string& name) {
-  for (const faults::FaultCase& c : faults::fault_matrix(context().spec))
-    if (c.name == name) return c.setup(context()).at(0);
+// The DC robot's firmware as the interrupt-cycle tests build it.
+const faults::FaultContext& dc() {
+  static const faults::FaultContext c{load_spec(UPRIGHT_DC_SPEC), UPRIGHT_DC_FIRMWARE,
+                                      faults::FirmwareConstants::from_header(UPRIGHT_DC_FIRMWARE_CONFIG)};
+  return c;
+}
+
+faults::PilSetup case_setup(const faults::FaultContext& context, const std::string& name) {
+  for (const faults::FaultCase& c : faults::fault_matrix(context.spec))
+    if (c.name == name) return c.setup(context).at(0);
   throw std::runtime_error("no fault case " + name);
 }
 
@@ -77,13 +84,13 @@ struct FaultedRun {
   double motors_off_s = -1;
 };
 
-FaultedRun run_case(const std::string& name) {
-  faults::PilSetup s = case_setup(name);
+FaultedRun run_case(const faults::FaultContext& c, const std::string& name) {
+  faults::PilSetup s = case_setup(c, name);
   s.options.seconds += kWriteAllowance_s;
   s.options.stop_when_fallen = false;
   s.options.profile_functions = {"upright::fw::Blackbox::step_due", "upright::fw::Blackbox::keep",
                                  "upright::fw::robot_step", "eeprom_update_byte"};
-  PilBoard board(s.board_spec, seed_firmware(), s.options);
+  PilBoard board(s.board_spec, c.elf, s.options);
   board.run_until(s.options.seconds);
   FaultedRun f;
   f.eeprom = board.eeprom_image();
@@ -147,14 +154,50 @@ const PilSample& sample_at(const PilRun& run, double t) {
   return it == run.trajectory.end() ? run.trajectory.back() : *it;
 }
 
-void expect_record_of(const std::string& name, int fault_code) {
-  const FaultedRun faulted = run_case(name);
+// The commanded motor against what the board measured, the worst difference
+// while armed and its bound (README "Blackbox": the field's step included).
+struct MotorCheck {
+  double worst = 0, bound = 0;
+  const char* unit = "";
+};
+
+// Stepper: the pulses counted over the 10 ms before the sample lag the
+// command by the slew limit's ramp over a sample and a step
+// (kMaxStepRateDelta a step), plus one pulse in 10 ms and the field's 16
+// steps/s. DC: the duty the board measured over its 1 ms window after the
+// command took effect (the next tick), against the command in PWM counts;
+// it differs by what the controller changed in that step.
+MotorCheck check_motor(const faults::FaultContext& c, const BlackboxRecord& r, const PilRun& run,
+                       const std::vector<Burst>& bursts, long j, std::size_t first_armed) {
+  MotorCheck m;
+  const bool stepper = !r.dc_motor;
+  m.unit = stepper ? "steps/s" : "PWM counts";
+  m.bound = stepper ? c.constants.at("kMaxStepRateDelta") * (r.steps_per_sample + 1) + 100 + 16
+                    : 0.1 * r.motor_full_scale;
+  const double step_s = 1.0 / r.control_rate_hz;
+  for (std::size_t i = first_armed; i + 1 < r.samples.size(); ++i) {
+    const double t = bursts[j + r.steps_per_sample * i].time_s;
+    double measured = 0;
+    if (stepper) {
+      const PilSample& p = sample_at(run, t);
+      const PilSample& before = sample_at(run, t - 0.01);
+      measured = (p.microsteps[0] - before.microsteps[0]) / (p.avr_time_s - before.avr_time_s);
+    } else {
+      measured = sample_at(run, t + step_s + 1e-3).duty[0] * r.motor_full_scale;
+    }
+    m.worst = std::max(m.worst, std::fabs(r.samples[i].motor_left - measured));
+  }
+  return m;
+}
+
+void expect_record_of(const faults::FaultContext& c, const std::string& name, int fault_code) {
+  const FaultedRun faulted = run_case(c, name);
   ASSERT_GT(faulted.motors_off_s, 0) << name << ": the motors never went off";
   // The tuned-parameter record (EEPROM 0 .. 43) is as flashed: the blackbox writes only its own area.
-  const std::vector<std::uint8_t> flashed = PilBoard(context().spec, seed_firmware()).eeprom_image();
+  const std::vector<std::uint8_t> flashed = PilBoard(c.spec, c.elf).eeprom_image();
   EXPECT_TRUE(std::equal(flashed.begin(), flashed.begin() + 44, faulted.eeprom.begin())) << name;
   EXPECT_FALSE(std::equal(flashed.begin() + 44, flashed.begin() + 44 + 648, faulted.eeprom.begin() + 44)) << name;
-  PilBoard board(context().spec, seed_firmware(), powered_again(faulted.eeprom));
+  PilBoard board(c.spec, c.elf, powered_again(faulted.eeprom));
   board.run_until(0.3);  // booted, the stored record's info loaded
   BoardLink link(board);
   const groundstation::BlackboxInfo info = groundstation::read_blackbox_info(link);
@@ -167,7 +210,8 @@ void expect_record_of(const std::string& name, int fault_code) {
   EXPECT_EQ(r.event_code, fault_code);
   ASSERT_EQ(r.samples.size(), 50u);  // 0.5 s at 100 Hz
   EXPECT_DOUBLE_EQ(r.sample_period_s(), 0.01);
-  EXPECT_EQ(r.config_id, avr::config_id(context().spec));
+  EXPECT_EQ(r.config_id, avr::config_id(c.spec));
+  EXPECT_EQ(r.dc_motor, c.spec.actuator.type == ActuatorType::dc_motor);
 
   // The last sample shows the fault, the motors off; before it, from the
   // first armed sample on (the cases arm shortly before the fault), the
@@ -196,13 +240,11 @@ void expect_record_of(const std::string& name, int fault_code) {
 
   // The tilt estimate against the plant while the robot balances (armed,
   // turning slower than 50 deg/s, the gyro unsaturated; in the fall the
-  // +-250 deg/s gyro saturates and the estimate lags by up to 20 deg); the
-  // commanded step rate against the pulses counted over the 10 ms before
-  // it, which lag the command by the slew limit's ramp over a sample and a
-  // step (kMaxStepRateDelta a step) plus one pulse in 10 ms and the field's
-  // 16 steps/s.
-  const double rate_tolerance_hz = firmware_constant("kMaxStepRateDelta") * (r.steps_per_sample + 1) + 100 + 16;
-  double worst_tilt_deg = 0, worst_rate_hz = 0;
+  // +-250 deg/s gyro saturates and the estimate lags by up to 20 deg). The
+  // complementary filter lags the true tilt and the accelerometer sees the
+  // wheels' acceleration: measured 2.0 deg (seed) and 3.9 deg (DC robot); a
+  // field read wrongly (scale, sign, bits) is off by far more than 5.
+  double worst_tilt_deg = 0;
   int tilt_compared = 0;
   for (std::size_t i = first_armed; i + 1 < r.samples.size(); ++i) {
     const BlackboxSample& s = r.samples[i];
@@ -212,19 +254,17 @@ void expect_record_of(const std::string& name, int fault_code) {
       worst_tilt_deg = std::max(worst_tilt_deg, std::fabs(s.tilt_decideg * 0.1 - p.tilt_rad * 180 / M_PI));
       ++tilt_compared;
     }
-    const PilSample& before = sample_at(faulted.run, t - 0.01);
-    const double counted_hz = (p.microsteps[0] - before.microsteps[0]) / (p.avr_time_s - before.avr_time_s);
-    worst_rate_hz = std::max(worst_rate_hz, std::fabs(s.motor_left - counted_hz));
   }
-  std::printf("%s: 50 samples, fault %d, armed from sample %zu, last burst %.3f s, motors off %.3f s; worst |tilt "
-              "estimate - plant| %.2f deg over %d samples, |left rate - counted| %.0f steps/s (bound %.0f)\n",
-              name.c_str(), r.event_code, first_armed, last_burst_s, faulted.motors_off_s, worst_tilt_deg,
-              tilt_compared, worst_rate_hz, rate_tolerance_hz);
+  const MotorCheck motor = check_motor(c, r, faulted.run, bursts, j, first_armed);
+  std::printf("%s (%s): 50 samples, fault %d, armed from sample %zu, last burst %.3f s, motors off %.3f s; worst |tilt "
+              "estimate - plant| %.2f deg over %d samples, |left motor - measured| %.0f %s (bound %.0f)\n",
+              name.c_str(), c.spec.name.c_str(), r.event_code, first_armed, last_burst_s, faulted.motors_off_s,
+              worst_tilt_deg, tilt_compared, motor.worst, motor.unit, motor.bound);
   EXPECT_GT(tilt_compared, 5) << name;
-  EXPECT_LT(worst_tilt_deg, 2.5) << name;
-  EXPECT_LT(worst_rate_hz, rate_tolerance_hz) << name;
+  EXPECT_LT(worst_tilt_deg, 5.0) << name;
+  EXPECT_LT(motor.worst, motor.bound) << name;
   if (fault_code == kFall) {  // the event is the cut-off
-    EXPECT_GE(std::abs(last.tilt_decideg), firmware_constant("kFallCutoffDecideg")) << name;
+    EXPECT_GE(std::abs(last.tilt_decideg), c.constants.at("kFallCutoffDecideg")) << name;
   }
 
   // What the recording costs the loop: step_due every step, keep (the
@@ -234,7 +274,7 @@ void expect_record_of(const std::string& name, int fault_code) {
   const FunctionProfile& keep = faulted.run.profiles.at(1);
   const FunctionProfile& step = faulted.run.profiles.at(2);
   const FunctionProfile& eeprom_byte = faulted.run.profiles.at(3);
-  const double period_cycles = context().spec.mcu.cycles_per_control_period();
+  const double period_cycles = c.spec.mcu.cycles_per_control_period();
   std::printf("%s: cycles: step_due mean %.1f max %llu, keep mean %.1f max %llu (%.1f per step), robot_step max %llu "
               "of %.0f; EEPROM bytes written %llu, eeprom_update_byte max %llu\n",
               name.c_str(), due.mean_cycles, static_cast<unsigned long long>(due.max_cycles), keep.mean_cycles,
@@ -255,19 +295,26 @@ void expect_record_of(const std::string& name, int fault_code) {
   EXPECT_THROW(groundstation::download_blackbox_area(link, 1.0), StepFailure);
 }
 
-TEST(PilBlackbox, PushBeyondRecoveryIsRecordedAndSurvivesAPowerCycle) { expect_record_of("push_beyond_recovery", kFall); }
+TEST(PilBlackbox, PushBeyondRecoveryIsRecordedAndSurvivesAPowerCycle) {
+  expect_record_of(seed(), "push_beyond_recovery", kFall);
+}
 
 TEST(PilBlackbox, AllZerosWhileArmedIsRecordedAndSurvivesAPowerCycle) {
-  expect_record_of("all_zeros_while_armed", kAllZero);
+  expect_record_of(seed(), "all_zeros_while_armed", kAllZero);
+}
+
+// The DC robot's record: its motor fields are PWM counts (duty in the CSV).
+TEST(PilBlackbox, DcRobotPushBeyondRecoveryIsRecordedAndSurvivesAPowerCycle) {
+  expect_record_of(dc(), "push_beyond_recovery", kFall);
 }
 
 // `upright blackbox --port PTY` against the powered-again board, which runs
 // here while the command talks to it.
 TEST(PilBlackbox, TheCommandDownloadsThroughAPty) {
-  const FaultedRun faulted = run_case("push_beyond_recovery");
+  const FaultedRun faulted = run_case(seed(), "push_beyond_recovery");
   PilOptions o = powered_again(faulted.eeprom);
   o.pty = true;
-  PilBoard board(context().spec, seed_firmware(), o);
+  PilBoard board(seed().spec, seed().elf, o);
   board.run_until(0.3);
   const std::string pty = board.record().pty_path;
   ASSERT_FALSE(pty.empty());
