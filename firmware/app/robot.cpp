@@ -12,6 +12,7 @@
 #include "drivers/eeprom_store.hpp"
 #include "drivers/mpu6050.hpp"
 #include "drivers/uart.hpp"
+#include "protocol/msp_blackbox.hpp"
 #include "protocol/msp_parser.hpp"
 #include "protocol/msp_service.hpp"
 #include "safety/battery_monitor.hpp"
@@ -115,19 +116,39 @@ TunedParams default_params() {
 
 void refresh_telemetry();
 
-uint8_t read_blackbox(uint16_t offset, uint8_t length, uint8_t* out);
+// The blackbox's EEPROM area for BLACKBOX_READ; nothing while a byte is
+// being written (a read would wait up to 3.3 ms, longer than a step).
+struct BlackboxArea {
+  uint8_t read(uint16_t offset, uint8_t length, uint8_t* out) const {
+    const uint16_t area = g_blackbox.area_bytes();
+    if (offset >= area || !EepromStore::ready()) return 0;
+    if (length > area - offset) length = static_cast<uint8_t>(area - offset);
+    const EepromStore store = {g_eeprom.blackbox};
+    for (uint8_t i = 0; i < length; ++i) out[i] = store.read(static_cast<uint16_t>(kBlackboxAddress + offset + i));
+    return length;
+  }
+};
+
+MspBlackboxInfo blackbox_info() {
+  MspBlackboxInfo b;
+  b.state = g_blackbox.state();
+  b.stored = g_blackbox.stored() ? 1 : 0;
+  b.event_code = g_blackbox.stored_event_code();
+  b.samples = g_blackbox.stored_samples();
+  b.area_bytes = g_blackbox.area_bytes();
+  b.sample_rate_hz = static_cast<uint16_t>(kControlRateHz / kBlackboxStepsPerSample);
+  b.bytes_written = g_blackbox.bytes_written();
+  return b;
+}
 
 void on_frame(void*, const MspFrame& frame) {
   refresh_telemetry();  // the first frame of a step brings it up to the last step's end
   uint8_t reply[kMspMaxFrame];
-  uint8_t n;
-  MspBlackboxRead read;
-  if (msp_blackbox_read_request(frame, read)) {
-    uint8_t payload[kMspMaxPayload];
-    n = msp_blackbox_reply(read, payload, read_blackbox(read.offset, read.length, payload + 2), reply, sizeof(reply));
-  } else {
-    n = msp_respond(frame, g_telemetry, g_requests, reply, sizeof(reply));
-  }
+  BlackboxArea area;
+  bool clear = false;
+  uint8_t n = msp_respond_blackbox(frame, blackbox_info(), area, clear, reply, sizeof(reply));
+  if (clear) g_blackbox.request_clear();
+  if (n == 0) n = msp_respond(frame, g_telemetry, g_requests, reply, sizeof(reply));
   if (n != 0) uart_tx().push_all(reply, n);  // whole frames or nothing
 }
 
@@ -157,10 +178,6 @@ bool act_on_requests(bool armed) {
   if (g_requests.acc_calibration && !armed) {
     g_accel_calibration.start();
     g_requests.acc_calibration = false;
-  }
-  if (g_requests.blackbox_clear) {
-    g_blackbox.request_clear();
-    g_requests.blackbox_clear = false;
   }
   if (g_requests.eeprom_write && !armed) {
     WatchedEepromStore eeprom;
@@ -295,14 +312,6 @@ void refresh_telemetry() {
   }
   g_telemetry.attitude.pitch_decideg = g_step_end.tilt_decideg;
   g_telemetry.pid = g_params.pid;
-  MspBlackboxInfo& b = g_telemetry.blackbox_info;
-  b.state = g_blackbox.state();
-  b.stored = g_blackbox.stored() ? 1 : 0;
-  b.event_code = g_blackbox.stored_event_code();
-  b.samples = g_blackbox.stored_samples();
-  b.area_bytes = g_blackbox.area_bytes();
-  b.sample_rate_hz = static_cast<uint16_t>(kControlRateHz / kBlackboxStepsPerSample);
-  b.bytes_written = g_blackbox.bytes_written();
 }
 
 // The LED's pattern changes at most once a slot (2^kLedSlotShift steps) or
@@ -323,17 +332,6 @@ void update_led(bool armed) {
   } else {
     PORTB &= static_cast<uint8_t>(~pins::kLed);
   }
-}
-
-// BLACKBOX_READ's bytes, straight from the EEPROM; none while a byte is
-// being written (a read would wait up to 3.3 ms, longer than a step).
-uint8_t read_blackbox(uint16_t offset, uint8_t length, uint8_t* out) {
-  const uint16_t area = g_blackbox.area_bytes();
-  if (offset >= area || !EepromStore::ready()) return 0;
-  if (length > area - offset) length = static_cast<uint8_t>(area - offset);
-  const EepromStore store = {g_eeprom.blackbox};
-  for (uint8_t i = 0; i < length; ++i) out[i] = store.read(static_cast<uint16_t>(kBlackboxAddress + offset + i));
-  return length;
 }
 
 // The step's sample into the blackbox when one is due; the record's EEPROM

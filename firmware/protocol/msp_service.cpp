@@ -1,6 +1,5 @@
 #include "protocol/msp_service.hpp"
 
-#include "common/byte_order.hpp"
 #include "protocol/msp_encoder.hpp"
 
 namespace upright { namespace fw {
@@ -48,24 +47,9 @@ uint8_t msp_respond(const MspFrame& request, const MspTelemetry& t, MspRequests&
     }
     case kMspAccCalibration: requests.acc_calibration = true; break;
     case kMspEepromWrite: requests.eeprom_write = true; break;
-    // The blackbox (70, 72; 71 is msp_blackbox_read_request's).
-    case kMspBlackboxInfo: length = msp_serialize(t.blackbox_info, payload); break;
-    case kMspBlackboxClear: requests.blackbox_clear = true; break;
     default: return reply_error(request, reply, capacity);
   }
   return reply_with(request, payload, length, reply, capacity);
-}
-
-bool msp_blackbox_read_request(const MspFrame& request, MspBlackboxRead& read) {
-  return request.direction == kMspRequest && request.command == kMspBlackboxRead &&
-         msp_parse(request.payload, request.length, read) && read.length <= kMspBlackboxChunkBytes;
-}
-
-uint8_t msp_blackbox_reply(const MspBlackboxRead& read, uint8_t* payload, uint8_t n, uint8_t* reply,
-                           uint8_t capacity) {
-  if (n == 0 || n > kMspBlackboxChunkBytes) return msp_encode(kMspError, kMspBlackboxRead, 0, 0, reply, capacity);
-  put_u16(payload, read.offset);
-  return msp_encode(kMspReply, kMspBlackboxRead, payload, static_cast<uint8_t>(2 + n), reply, capacity);
 }
 
 }}  // namespace upright::fw

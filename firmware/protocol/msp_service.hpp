@@ -20,7 +20,6 @@ struct MspTelemetry {
   MspChannels rc;        // the drive channels in force (neutral once expired)
   MspAttitude attitude;
   MspPid pid;
-  MspBlackboxInfo blackbox_info;
 };
 
 // Set by msp_respond, cleared by the main loop once it has acted on them.
@@ -31,7 +30,6 @@ struct MspRequests {
   MspPid pid;
   bool acc_calibration;
   bool eeprom_write;
-  bool blackbox_clear;
 };
 
 // Whether a SET_PID may take effect; a refused one gets an error reply and
@@ -44,18 +42,8 @@ bool msp_accepts_pid(const MspPid& pid);
 // and returns its size: the data for a query, an empty '>' acknowledgement
 // for a command, an empty '!' error for an unknown command, a command whose
 // payload has the wrong length, or a SET_PID that msp_accepts_pid refuses.
-// Returns 0 for frames that are not requests. BLACKBOX_READ (71) is not
-// answered here: its bytes come from the EEPROM (no function pointer: the
-// stack analysis must see every call).
+// Returns 0 for frames that are not requests.
 uint8_t msp_respond(const MspFrame& request, const MspTelemetry& telemetry,
                     MspRequests& requests, uint8_t* reply, uint8_t capacity);
-
-// BLACKBOX_READ: whether request is one with a valid payload (then in read);
-// the caller reads up to read.length bytes into payload + 2 (payload has
-// kMspMaxPayload bytes) and has msp_blackbox_reply frame them (n == 0: an
-// error reply: busy or past the end).
-bool msp_blackbox_read_request(const MspFrame& request, MspBlackboxRead& read);
-uint8_t msp_blackbox_reply(const MspBlackboxRead& read, uint8_t* payload, uint8_t n, uint8_t* reply,
-                           uint8_t capacity);
 
 }}  // namespace upright::fw

@@ -7,7 +7,7 @@
 #include <array>
 #include <vector>
 
-#include "protocol/msp_service.hpp"
+#include "protocol/msp_blackbox.hpp"
 #include "storage/blackbox.hpp"
 
 namespace upright::fw {
@@ -193,35 +193,59 @@ Written written(const uint8_t* frame, uint8_t n) {
   return {frame[2], frame[3], frame[4], std::vector<uint8_t>(frame + 5, frame + n - 1)};
 }
 
-TEST(BlackboxMsp, InfoAndClearGoThroughTheServiceReadThroughItsOwnPair) {
-  MspTelemetry telemetry = MspTelemetry();
-  telemetry.blackbox_info = {2, 1, 7, 50, 648, 100, 321};
-  MspRequests requests = MspRequests();
+// An EEPROM area of 648 bytes (byte i holds i mod 256), busy on demand.
+struct FakeArea {
+  uint8_t read(uint16_t offset, uint8_t length, uint8_t* out) const {
+    if (busy || offset >= 648) return 0;
+    if (length > 648 - offset) length = static_cast<uint8_t>(648 - offset);
+    for (uint8_t i = 0; i < length; ++i) out[i] = static_cast<uint8_t>(offset + i);
+    return length;
+  }
+  bool busy = false;
+};
+
+TEST(BlackboxMsp, InfoReadAndClearAreAnsweredOthersLeftToTheService) {
+  const MspBlackboxInfo info = {2, 1, 7, 50, 648, 100, 321};
+  FakeArea area;
+  bool clear = false;
   uint8_t reply[kMspMaxFrame];
   const std::vector<uint8_t> none;
-  const Written info = written(reply, msp_respond(request(kMspBlackboxInfo, none), telemetry, requests, reply,
-                                                  sizeof(reply)));
-  EXPECT_EQ(info.direction, kMspReply);
-  EXPECT_EQ(info.payload, (std::vector<uint8_t>{2, 1, 7, 50, 0x88, 0x02, 100, 0, 0x41, 0x01}));
-  msp_respond(request(kMspBlackboxClear, none), telemetry, requests, reply, sizeof(reply));
-  EXPECT_TRUE(requests.blackbox_clear);
+  const Written answer =
+      written(reply, msp_respond_blackbox(request(kMspBlackboxInfo, none), info, area, clear, reply, sizeof(reply)));
+  EXPECT_EQ(answer.direction, kMspReply);
+  EXPECT_EQ(answer.payload, (std::vector<uint8_t>{2, 1, 7, 50, 0x88, 0x02, 100, 0, 0x41, 0x01}));
+  EXPECT_FALSE(clear);
 
-  MspBlackboxRead read;
-  EXPECT_FALSE(msp_blackbox_read_request(request(kMspBlackboxRead, {0, 1}), read));      // 2 bytes, not 3
-  EXPECT_FALSE(msp_blackbox_read_request(request(kMspBlackboxRead, {0, 1, 31}), read));  // beyond 30
-  ASSERT_TRUE(msp_blackbox_read_request(request(kMspBlackboxRead, {0x2C, 0x01, 30}), read));
-  EXPECT_EQ(read.offset, 300);
-  uint8_t payload[kMspMaxPayload];
-  for (uint8_t i = 0; i < 30; ++i) payload[2 + i] = static_cast<uint8_t>(i + 1);
-  const Written chunk = written(reply, msp_blackbox_reply(read, payload, 30, reply, sizeof(reply)));
+  const Written chunk = written(
+      reply, msp_respond_blackbox(request(kMspBlackboxRead, {0x2C, 0x01, 30}), info, area, clear, reply, sizeof(reply)));
   EXPECT_EQ(chunk.direction, kMspReply);
   EXPECT_EQ(chunk.command, kMspBlackboxRead);
   ASSERT_EQ(chunk.payload.size(), 32u);  // kMspMaxPayload: the offset and 30 bytes
-  EXPECT_EQ(chunk.payload[0], 0x2C);
-  EXPECT_EQ(chunk.payload[31], 30);
-  const Written busy = written(reply, msp_blackbox_reply(read, payload, 0, reply, sizeof(reply)));
-  EXPECT_EQ(busy.direction, kMspError);
-  EXPECT_TRUE(busy.payload.empty());
+  EXPECT_EQ(chunk.payload[0], 0x2C);     // offset 300
+  EXPECT_EQ(chunk.payload[1], 0x01);
+  EXPECT_EQ(chunk.payload[2], 300 % 256);
+  EXPECT_EQ(chunk.payload[31], (300 + 29) % 256);
+  const Written tail = written(
+      reply, msp_respond_blackbox(request(kMspBlackboxRead, {0x80, 0x02, 30}), info, area, clear, reply, sizeof(reply)));
+  EXPECT_EQ(tail.payload.size(), 2u + 8u);  // 640 .. 647
+
+  // Errors: a wrong length, more than 30 bytes, past the end, busy.
+  for (const std::vector<uint8_t>& bad :
+       {std::vector<uint8_t>{0, 1}, std::vector<uint8_t>{0, 1, 31}, std::vector<uint8_t>{0x88, 0x02, 1}}) {
+    EXPECT_EQ(written(reply, msp_respond_blackbox(request(kMspBlackboxRead, bad), info, area, clear, reply,
+                                                  sizeof(reply)))
+                  .direction,
+              kMspError);
+  }
+  area.busy = true;
+  EXPECT_EQ(written(reply, msp_respond_blackbox(request(kMspBlackboxRead, {0, 0, 4}), info, area, clear, reply,
+                                                sizeof(reply)))
+                .direction,
+            kMspError);
+
+  msp_respond_blackbox(request(kMspBlackboxClear, none), info, area, clear, reply, sizeof(reply));
+  EXPECT_TRUE(clear);
+  EXPECT_EQ(msp_respond_blackbox(request(kMspStatus, none), info, area, clear, reply, sizeof(reply)), 0);
 }
 
 }  // namespace
