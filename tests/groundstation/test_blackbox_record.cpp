@@ -202,7 +202,8 @@ TEST(BlackboxCommand, AnImageConvertsAndBadImagesExit2WithNothingWritten) {
 }
 
 // A port that is there but silent (a pty nobody serves: a robot switched
-// off, or at another baud): the command times out naming the port, exit 2;
+// off, or at another baud): the command times out naming the port, exit 2,
+// after three tries of the first request;
 // a record from another spec's firmware: exit 1 with both config ids.
 TEST(BlackboxCommand, ASilentPortTimesOutAndAnotherConfigIdIsRefused) {
   const int master = ::posix_openpt(O_RDWR | O_NOCTTY);

@@ -28,6 +28,10 @@ MspReply checked_reply(MspTransport& link, std::uint8_t command, const std::vect
 // The firmware answers READ with an error while an EEPROM byte is in
 // flight (the blackbox's own write, or a parameter write); a few tries.
 constexpr int kReadTries = 20;
+// An Arduino on USB resets when its port is opened (DTR) and its bootloader
+// waits about a second before the firmware starts: the first request is
+// asked again before the robot counts as silent.
+constexpr int kFirstRequestTries = 3;
 
 }  // namespace
 
@@ -52,7 +56,15 @@ std::vector<std::uint8_t> download_blackbox_area(MspTransport& link, double writ
   using Clock = std::chrono::steady_clock;
   const Clock::time_point give_up = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                                        std::chrono::duration<double>(write_wait_s));
-  BlackboxInfo info = read_blackbox_info(link);
+  BlackboxInfo info;
+  for (int attempt = 1;; ++attempt) {
+    try {
+      info = read_blackbox_info(link);
+      break;
+    } catch (const StepFailure&) {
+      if (attempt == kFirstRequestTries) throw;
+    }
+  }
   while (info.state != 0) {  // frozen or writing: the EEPROM holds no whole record yet
     if (Clock::now() > give_up)
       throw StepFailure(FailureKind::check_failed,

@@ -34,7 +34,8 @@ struct BlackboxInfo {
 BlackboxInfo read_blackbox_info(MspTransport& link);
 
 // The whole EEPROM area, once the firmware is not writing it (waits up to
-// write_wait_s). Throws StepFailure: check_failed when no record is stored,
+// write_wait_s); the first INFO is asked up to three times (an Arduino on
+// USB resets when its port opens). Throws StepFailure: check_failed when no record is stored,
 // bad_input naming the port when the robot does not answer or answers
 // something else.
 std::vector<std::uint8_t> download_blackbox_area(MspTransport& link, double write_wait_s);
