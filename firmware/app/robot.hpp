@@ -6,7 +6,9 @@
 //      bytes (from the last step's telemetry), act on the requests
 //   3. await the burst (asleep, bounded), judge its health; calibration
 //   4. battery, link watchdog
-//   5. the generated controller, the supervisor, the motors, the LED
+//   5. the generated controller, the supervisor, the motors, the blackbox
+//      (a sample at 100 Hz; with the motors off, a byte of its EEPROM
+//      record), the LED
 //   6. keep what the telemetry reports (the MSP image is filled from it when
 //      the next request comes)
 #pragma once
