@@ -4,13 +4,14 @@
 #   cmake -S firmware -B build/avr/<robot> -DCMAKE_TOOLCHAIN_FILE=cmake/avr-toolchain.cmake
 #         -DUPRIGHT_GENERATED_DIR=generated/<robot> -DUPRIGHT_CONFIG_DIR=<folder of
 #         upright_firmware_config.hpp> -DUPRIGHT_ACTUATOR=stepper|dc_motor
+#         -DUPRIGHT_FIRMWARE_VERSION=MAJOR.MINOR.PATCH -DUPRIGHT_SPEC_SHA32=0x<8 hex digits>
 # and builds upright_firmware.elf, .hex and .map, with -fstack-usage files
 # and the link relocations kept (-Wl,-q) for the stack-depth analysis.
 cmake_minimum_required(VERSION 3.25)
 project(upright_firmware LANGUAGES CXX ASM)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/avr_project.cmake)
-foreach(var UPRIGHT_GENERATED_DIR UPRIGHT_CONFIG_DIR UPRIGHT_ACTUATOR)
+foreach(var UPRIGHT_GENERATED_DIR UPRIGHT_CONFIG_DIR UPRIGHT_ACTUATOR UPRIGHT_FIRMWARE_VERSION UPRIGHT_SPEC_SHA32)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "${var} is not set (run `upright build SPEC`)")
   endif()
@@ -56,6 +57,14 @@ add_executable(upright_firmware ${app_sources} ${UPRIGHT_FIRMWARE_LOGIC_SOURCES}
 target_include_directories(upright_firmware PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${UPRIGHT_CONFIG_DIR})
 target_compile_options(upright_firmware PRIVATE ${UPRIGHT_FIRMWARE_WARNINGS} -fstack-usage)
 target_link_libraries(upright_firmware PRIVATE upright_generated_controller)
+# What MSP UPRIGHT_VERSION reports: the upright version that built it
+# (MAJOR.MINOR.PATCH) and the first 32 bits of the spec's sha256 (0x...).
+if(NOT UPRIGHT_FIRMWARE_VERSION MATCHES "^([0-9]+)\\.([0-9]+)\\.([0-9]+)$")
+  message(FATAL_ERROR "UPRIGHT_FIRMWARE_VERSION must be MAJOR.MINOR.PATCH, not ${UPRIGHT_FIRMWARE_VERSION}")
+endif()
+target_compile_definitions(upright_firmware PRIVATE
+  UPRIGHT_FIRMWARE_VERSION_MAJOR=${CMAKE_MATCH_1} UPRIGHT_FIRMWARE_VERSION_MINOR=${CMAKE_MATCH_2}
+  UPRIGHT_FIRMWARE_VERSION_PATCH=${CMAKE_MATCH_3} UPRIGHT_SPEC_SHA32=${UPRIGHT_SPEC_SHA32}ul)
 target_link_options(upright_firmware PRIVATE
   -Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/upright_firmware.map -Wl,-q)
 set_target_properties(upright_firmware PROPERTIES LINK_DEPENDS ${UPRIGHT_CONFIG_DIR}/upright_firmware_config.hpp)

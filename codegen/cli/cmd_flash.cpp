@@ -1,5 +1,6 @@
 // upright flash SPEC --port PORT [--baud 57600|115200] [--programmer arduino]
 //                    [--hex FILE] [--build-dir DIR] [--dry-run] [--unverified]
+//                    [--readback-timeout-s S]
 //
 // Writes the robot's firmware HEX through its bootloader with avrdude, which
 // reads it back and verifies it. The default baud, 57600, is that of the
@@ -9,6 +10,10 @@
 // (upright/verification_stamp.hpp): exit 1 naming what does not match,
 // unless --unverified, which warns (and builds the firmware first when the
 // HEX is missing). Exit 2 for a missing port or a failing avrdude.
+// After the write the robot's firmware is asked for its identity (MSP
+// UPRIGHT_VERSION at the spec's link baud, upright/firmware_identity.hpp):
+// exit 1 with both identities when it is not what this build reports, 2
+// naming the port when nothing answers within --readback-timeout-s.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -20,6 +25,7 @@
 #include "commands.hpp"
 #include "project_paths.hpp"
 #include "upright/firmware_build.hpp"
+#include "upright/firmware_identity.hpp"
 #include "upright/run_command.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/verification_stamp.hpp"
@@ -33,6 +39,7 @@ namespace fs = std::filesystem;
 struct FlashOptions {
   std::string spec_path, port, programmer = "arduino", hex, build_dir, avrdude = "avrdude";
   int baud = 57600;
+  double readback_timeout_s = 10;  // the bootloader's wait before it starts the firmware, and the firmware's start
   bool dry_run = false;
   bool unverified = false;
 };
@@ -87,7 +94,8 @@ void run_flash(const FlashOptions& o) {
     throw Exit{2, fmt::format("upright flash: avrdude failed (status {}): check the port, the baud ({} for the "
                               "2 KB ATmegaBOOT bootloader, 115200 for optiboot) and that nothing else holds the port",
                               r.status, 57600)};
-  std::cout << "upright flash: " << spec.name << " written and verified on " << o.port << "\n";
+  std::cout << "upright flash: " << spec.name << " written and verified on " << o.port << "\n" << std::flush;
+  avr::confirm_flashed_firmware(spec, o.port, UPRIGHT_VERSION, o.readback_timeout_s, std::cout);
 }
 
 }  // namespace
@@ -101,6 +109,9 @@ void add_flash_command(CLI::App& app) {
   cmd->add_option("--hex", o->hex, "HEX file to write (default: the one `upright build` makes)");
   add_firmware_build_dir_option(*cmd, o->build_dir);
   cmd->add_option("--avrdude", o->avrdude, "avrdude program");
+  cmd->add_option("--readback-timeout-s", o->readback_timeout_s,
+                  "how long to wait for the written firmware to report its identity (default 10 s)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--dry-run", o->dry_run, "check the HEX's verification, print the avrdude command and do nothing");
   cmd->add_flag("--unverified", o->unverified,
                 "write a HEX that `upright all` has not verified for the spec as it is now (warns)");

@@ -25,6 +25,13 @@
 #include "storage/tuned_params.hpp"
 #include "upright_firmware_config.hpp"
 
+// The build's identity, from `upright build` through firmware/CMakeLists.txt:
+// reported by MSP UPRIGHT_VERSION so that `upright flash` can check what it wrote.
+#if !defined(UPRIGHT_FIRMWARE_VERSION_MAJOR) || !defined(UPRIGHT_FIRMWARE_VERSION_MINOR) || \
+    !defined(UPRIGHT_FIRMWARE_VERSION_PATCH) || !defined(UPRIGHT_SPEC_SHA32)
+#error "the firmware version and spec sha are set by `upright build` (firmware/CMakeLists.txt)"
+#endif
+
 namespace upright { namespace fw {
 
 namespace {
@@ -312,6 +319,8 @@ void refresh_telemetry() {
   }
   g_telemetry.attitude.pitch_decideg = g_step_end.tilt_decideg;
   g_telemetry.pid = g_params.pid;
+  g_telemetry.analog.vbat_decivolts = battery_decivolts(
+      g_battery.last_counts(), battery_decivolts_per_count_q16(kBatteryDividerPermille, kAdcReferenceMv));
 }
 
 // The LED's pattern changes at most once a slot (2^kLedSlotShift steps) or
@@ -380,6 +389,8 @@ void robot_init() {
   g_telemetry.ident.multitype = 3;     // QUADX: what BalancingWii reports
   g_telemetry.ident.msp_version = 0;
   g_telemetry.ident.capability = 0;
+  g_telemetry.upright_version = {UPRIGHT_FIRMWARE_VERSION_MAJOR, UPRIGHT_FIRMWARE_VERSION_MINOR,
+                                 UPRIGHT_FIRMWARE_VERSION_PATCH, kConfigId, UPRIGHT_SPEC_SHA32};
   for (uint8_t i = 0; i < kMspChannels; ++i) {
     g_requests.rc.value[i] = kMspRcCentre;
     g_telemetry.motor.value[i] = 1000;

@@ -40,6 +40,10 @@ enum MspCommand : uint8_t {
   kMspBlackboxInfo = 70,
   kMspBlackboxRead = 71,
   kMspBlackboxClear = 72,
+  // Ground station and flash readback (issue 17): ANALOG as MultiWii 2.3
+  // numbers it; 60, free in MultiWii, carries upright's own identification.
+  kMspUprightVersion = 60,
+  kMspAnalog = 110,
 };
 
 // A received frame. payload points into the parser's window and is valid only

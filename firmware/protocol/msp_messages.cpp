@@ -144,4 +144,40 @@ bool msp_parse(const uint8_t* in, uint8_t length, MspBlackboxRead& m) {
   return true;
 }
 
+uint8_t msp_serialize(const MspAnalog& m, uint8_t* out) {
+  out[0] = m.vbat_decivolts;
+  put_u16(out + 1, m.power_meter_sum_mah);
+  put_u16(out + 3, m.rssi);
+  put_u16(out + 5, m.amperage_centiamps);
+  return kMspAnalogSize;
+}
+
+bool msp_parse(const uint8_t* in, uint8_t length, MspAnalog& m) {
+  if (length != kMspAnalogSize) return false;
+  m.vbat_decivolts = in[0];
+  m.power_meter_sum_mah = get_u16(in + 1);
+  m.rssi = get_u16(in + 3);
+  m.amperage_centiamps = get_u16(in + 5);
+  return true;
+}
+
+uint8_t msp_serialize(const MspUprightVersion& m, uint8_t* out) {
+  out[0] = m.major;
+  out[1] = m.minor;
+  out[2] = m.patch;
+  put_u16(out + 3, m.config_id);
+  put_u32(out + 5, m.spec_sha32);
+  return kMspUprightVersionSize;
+}
+
+bool msp_parse(const uint8_t* in, uint8_t length, MspUprightVersion& m) {
+  if (length != kMspUprightVersionSize) return false;
+  m.major = in[0];
+  m.minor = in[1];
+  m.patch = in[2];
+  m.config_id = get_u16(in + 3);
+  m.spec_sha32 = get_u32(in + 5);
+  return true;
+}
+
 }}  // namespace upright::fw

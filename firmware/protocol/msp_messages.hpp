@@ -108,12 +108,34 @@ uint8_t msp_serialize(const MspBlackboxRead& m, uint8_t* out);
 bool msp_parse(const uint8_t* payload, uint8_t length, MspBlackboxInfo& m);
 bool msp_parse(const uint8_t* payload, uint8_t length, MspBlackboxRead& m);
 
+// 110 ANALOG: 7 bytes, as MultiWii 2.3 sends them. The robot measures only
+// the pack voltage; it has no current sensor and no RSSI input, so those
+// fields are 0.
+struct MspAnalog {
+  uint8_t vbat_decivolts;        // 0.1 V
+  uint16_t power_meter_sum_mah;  // consumed charge
+  uint16_t rssi;                 // 0..1023
+  uint16_t amperage_centiamps;   // 0.01 A
+};
+const uint8_t kMspAnalogSize = 7;
+
+// 60 UPRIGHT_VERSION (upright's own; firmware/README.md): which firmware
+// for which spec, so `upright flash` can check what it wrote. 9 bytes.
+struct MspUprightVersion {
+  uint8_t major, minor, patch;  // the upright version the firmware was built by
+  uint16_t config_id;           // the spec's config id (first 16 bits of its sha256)
+  uint32_t spec_sha32;          // the first 32 bits of the spec's sha256
+};
+const uint8_t kMspUprightVersionSize = 9;
+
 uint8_t msp_serialize(const MspIdent& m, uint8_t* out);
 uint8_t msp_serialize(const MspStatus& m, uint8_t* out);
 uint8_t msp_serialize(const MspRawImu& m, uint8_t* out);
 uint8_t msp_serialize(const MspChannels& m, uint8_t* out);
 uint8_t msp_serialize(const MspAttitude& m, uint8_t* out);
 uint8_t msp_serialize(const MspPid& m, uint8_t* out);
+uint8_t msp_serialize(const MspAnalog& m, uint8_t* out);
+uint8_t msp_serialize(const MspUprightVersion& m, uint8_t* out);
 
 bool msp_parse(const uint8_t* payload, uint8_t length, MspIdent& m);
 bool msp_parse(const uint8_t* payload, uint8_t length, MspStatus& m);
@@ -121,5 +143,7 @@ bool msp_parse(const uint8_t* payload, uint8_t length, MspRawImu& m);
 bool msp_parse(const uint8_t* payload, uint8_t length, MspChannels& m);
 bool msp_parse(const uint8_t* payload, uint8_t length, MspAttitude& m);
 bool msp_parse(const uint8_t* payload, uint8_t length, MspPid& m);
+bool msp_parse(const uint8_t* payload, uint8_t length, MspAnalog& m);
+bool msp_parse(const uint8_t* payload, uint8_t length, MspUprightVersion& m);
 
 }}  // namespace upright::fw

@@ -30,6 +30,9 @@ uint8_t msp_respond(const MspFrame& request, const MspTelemetry& t, MspRequests&
     case kMspRc: length = msp_serialize(t.rc, payload); break;
     case kMspAttitude: length = msp_serialize(t.attitude, payload); break;
     case kMspPid: length = msp_serialize(t.pid, payload); break;
+    // Ground station and flash readback (issue 17).
+    case kMspAnalog: length = msp_serialize(t.analog, payload); break;
+    case kMspUprightVersion: length = msp_serialize(t.upright_version, payload); break;
     case kMspSetRawRc:
       if (!msp_parse(request.payload, request.length, requests.rc)) {
         return reply_error(request, reply, capacity);

@@ -20,6 +20,8 @@ struct MspTelemetry {
   MspChannels rc;        // the drive channels in force (neutral once expired)
   MspAttitude attitude;
   MspPid pid;
+  MspAnalog analog;
+  MspUprightVersion upright_version;
 };
 
 // Set by msp_respond, cleared by the main loop once it has acted on them.

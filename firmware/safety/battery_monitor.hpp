@@ -21,6 +21,22 @@ constexpr uint16_t battery_adc_counts(uint32_t battery_mV, uint32_t divider_rati
                                (static_cast<uint64_t>(divider_ratio_permille) * reference_mV));
 }
 
+// The pack voltage in 0.1 V (MSP ANALOG's unit) per ADC count, in Q16: the
+// inverse of battery_adc_counts, a compile-time constant so that the step
+// converts with one 32-bit multiply (a count times the 64-bit formula's
+// numerator would overflow 32 bits).
+constexpr uint32_t battery_decivolts_per_count_q16(uint32_t divider_ratio_permille, uint32_t reference_mV,
+                                                   uint32_t full_scale = 1024) {
+  return static_cast<uint32_t>(static_cast<uint64_t>(divider_ratio_permille) * reference_mV * 65536u /
+                               (static_cast<uint64_t>(full_scale) * 1000u * 100u));
+}
+
+// Rounded to the nearest 0.1 V and held at 25.5 V, the most a byte carries.
+inline uint8_t battery_decivolts(uint16_t adc_counts, uint32_t decivolts_per_count_q16) {
+  const uint32_t decivolts = (adc_counts * decivolts_per_count_q16 + 32768u) >> 16;
+  return static_cast<uint8_t>(decivolts > 255u ? 255u : decivolts);
+}
+
 struct BatteryConfig {
   uint16_t cutoff_counts;   // below this: low
   uint16_t recover_counts;  // at least this: fine again (>= cutoff_counts)

@@ -248,6 +248,28 @@ TEST(MspMessages, PidRoundTripAsTriples) {
   EXPECT_EQ(p[5], 201);
 }
 
+TEST(MspMessages, AnalogInMultiWiiOrder) {
+  const MspAnalog m = {111, 0x0201, 0x0403, 0x0605};
+  const MspAnalog r = round_trip(m, kMspAnalog, 7);
+  EXPECT_EQ(r.vbat_decivolts, 111);
+  EXPECT_EQ(r.amperage_centiamps, 0x0605);
+  uint8_t p[7];
+  msp_serialize(m, p);
+  // MultiWii 2.3: vbat (u8), intPowerMeterSum, rssi, amperage (u16 each).
+  EXPECT_EQ(std::vector<uint8_t>(p, p + 7), (std::vector<uint8_t>{111, 1, 2, 3, 4, 5, 6}));
+}
+
+TEST(MspMessages, UprightVersionLayout) {
+  const MspUprightVersion m = {1, 2, 3, 0xBEEF, 0xBEEF1234u};
+  const MspUprightVersion r = round_trip(m, kMspUprightVersion, 9);
+  EXPECT_EQ(r.patch, 3);
+  EXPECT_EQ(r.config_id, 0xBEEF);
+  EXPECT_EQ(r.spec_sha32, 0xBEEF1234u);
+  uint8_t p[9];
+  msp_serialize(m, p);
+  EXPECT_EQ(std::vector<uint8_t>(p, p + 9), (std::vector<uint8_t>{1, 2, 3, 0xEF, 0xBE, 0x34, 0x12, 0xEF, 0xBE}));
+}
+
 // The robot's side: requests in, replies out, through both parsers.
 class MspServiceTest : public ::testing::Test {
  protected:
@@ -257,6 +279,8 @@ class MspServiceTest : public ::testing::Test {
     telemetry.ident = {230, 3, 0, 0};
     telemetry.status = {2000, 17, kMspSensorAcc, kMspFlagArmed, 0, 0};
     telemetry.attitude = {0, -52, 0};
+    telemetry.analog = {111, 0, 0, 0};
+    telemetry.upright_version = {0, 1, 0, 0x1234, 0x12345678u};
   }
 
   std::vector<ReceivedFrame> exchange(const std::vector<uint8_t>& request_bytes) {
@@ -286,6 +310,21 @@ TEST_F(MspServiceTest, AnswersQueries) {
   MspAttitude attitude;
   ASSERT_TRUE(msp_parse(replies[1].payload.data(), static_cast<uint8_t>(replies[1].payload.size()), attitude));
   EXPECT_EQ(attitude.pitch_decideg, -52);
+}
+
+TEST_F(MspServiceTest, AnswersAnalogAndUprightVersion) {
+  const auto replies =
+      exchange(concat({hand_frame('<', kMspAnalog, {}), hand_frame('<', kMspUprightVersion, {})}));
+  ASSERT_EQ(replies.size(), 2u);
+  EXPECT_EQ(replies[0].direction, '>');
+  MspAnalog analog;
+  ASSERT_TRUE(msp_parse(replies[0].payload.data(), static_cast<uint8_t>(replies[0].payload.size()), analog));
+  EXPECT_EQ(analog.vbat_decivolts, 111);
+  EXPECT_EQ(replies[1].command, 60);
+  MspUprightVersion version;
+  ASSERT_TRUE(msp_parse(replies[1].payload.data(), static_cast<uint8_t>(replies[1].payload.size()), version));
+  EXPECT_EQ(version.config_id, 0x1234);
+  EXPECT_EQ(version.spec_sha32, 0x12345678u);
 }
 
 TEST_F(MspServiceTest, RecordsCommandsAndAcknowledges) {

@@ -294,6 +294,16 @@ TEST(BatteryMonitor, CountsFromTheDivider) {
   EXPECT_EQ(battery_adc_counts(15000, 3000, 5000), 1024);
 }
 
+TEST(BatteryMonitor, DecivoltsForMspAnalogInvertTheDivider) {
+  constexpr uint32_t per_count = battery_decivolts_per_count_q16(3000, 5000);
+  EXPECT_EQ(per_count, 9600u);                        // 15 V full scale / 1024 counts, in Q16 of 0.1 V
+  EXPECT_EQ(battery_decivolts(716, per_count), 105);  // the cut-off's count: 10.49 V
+  EXPECT_EQ(battery_decivolts(757, per_count), 111);  // 11.09 V, a charged-to-nominal 3S pack
+  EXPECT_EQ(battery_decivolts(0, per_count), 0);
+  // A 6:1 divider's full scale (30 V) is past a byte's 25.5 V: held there.
+  EXPECT_EQ(battery_decivolts(1023, battery_decivolts_per_count_q16(6000, 5000)), 255);
+}
+
 TEST(BatteryMonitor, TripsAndRecoversWithHysteresisAndDebounce) {
   const BatteryConfig config = {716, 737, 25};  // 10.5 V, 10.8 V, 50 ms at 500 Hz
   BatteryMonitor b(config);

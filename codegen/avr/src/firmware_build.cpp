@@ -9,6 +9,7 @@
 
 #include "storage/blackbox.hpp"
 #include "upright/firmware_config.hpp"
+#include "upright/firmware_identity.hpp"
 #include "upright/run_command.hpp"
 #include "upright/step_failure.hpp"
 
@@ -65,19 +66,21 @@ std::string rendered_config(const RobotSpec& spec, const std::string& templates_
   }
 }
 
-// Configures and builds firmware/ into build_dir/cmake with the generated controller and the config header.
-void run_cmake(const RobotSpec& spec, const FirmwareFolders& folders) {
+// Configures and builds firmware/ into build_dir/cmake with the generated
+// controller, the config header and the identity MSP UPRIGHT_VERSION reports.
+void run_cmake(const RobotSpec& spec, const FirmwareFolders& folders, const FirmwareIdentity& identity) {
   const fs::path& build = folders.build_dir;
   const fs::path log = build / "build.log";
   std::ofstream(log, std::ios::trunc);
   const std::string actuator = spec.actuator.type == ActuatorType::stepper ? "stepper" : "dc_motor";
   run_or_fail("configuring the AVR build",
               fmt::format("{} -S {} -B {} -DCMAKE_TOOLCHAIN_FILE={} -DCMAKE_BUILD_TYPE=Release "
-                          "-DUPRIGHT_GENERATED_DIR={} -DUPRIGHT_CONFIG_DIR={} -DUPRIGHT_ACTUATOR={}",
+                          "-DUPRIGHT_GENERATED_DIR={} -DUPRIGHT_CONFIG_DIR={} -DUPRIGHT_ACTUATOR={} "
+                          "-DUPRIGHT_FIRMWARE_VERSION={}.{}.{} -DUPRIGHT_SPEC_SHA32=0x{:08X}",
                           shell_quote(UPRIGHT_CMAKE_COMMAND), shell_quote(UPRIGHT_FIRMWARE_DIR),
                           shell_quote((build / "cmake").string()), shell_quote(UPRIGHT_AVR_TOOLCHAIN),
                           shell_quote(folders.generated_dir.string()), shell_quote((build / "config").string()),
-                          actuator),
+                          actuator, identity.major, identity.minor, identity.patch, identity.spec_sha32),
               log);
   run_or_fail("building the firmware",
               fmt::format("{} --build {}", shell_quote(UPRIGHT_CMAKE_COMMAND), shell_quote((build / "cmake").string())),
@@ -118,7 +121,7 @@ FirmwareBuild build_firmware(const RobotSpec& spec, const FirmwareFolders& folde
   b.robot = spec.name;
   b.config_header = (build / "config" / "upright_firmware_config.hpp").string();
   write_if_changed(b.config_header, rendered_config(spec, templates_dir, tool_version));
-  run_cmake(spec, folders);
+  run_cmake(spec, folders, firmware_identity(spec, tool_version));
   b.elf = (build / "cmake" / "upright_firmware.elf").string();
   b.hex = firmware_hex_path(build).string();
   b.map = (build / "cmake" / "upright_firmware.map").string();
