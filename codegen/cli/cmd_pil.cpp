@@ -1,6 +1,7 @@
 // upright pil SPEC [--seconds T] [--initial-tilt-deg X] [--push-N-s J] [--push-at-s S]
 //                  [--drive SCRIPT] [--fault NAME] [--fault-at-s S] [--stand]
 //                  [--unheld] [--release-at-s S] [--csv FILE] [--vcd FILE] [--build-dir DIR]
+//                  [--pty] [--realtime]
 //
 // The robot starts as a user starts it: held still by hand at the initial
 // tilt while the firmware boots and calibrates, let go once the firmware has
@@ -12,13 +13,23 @@
 // fault asked for), or its tilt is not within the settling band by the
 // spec's settling time after arming; 2 for bad input.
 //
+// --pty connects the board's HC-05 to a pseudo-terminal for a ground
+// station (EZ-GUI through a serial bridge, MultiWiiConf, a script): it prints
+// "pty: PATH" on stdout at once and runs paced at real time until Ctrl-C
+// (or --seconds), then writes the CSV and exits 0 whatever the robot did
+// (1 only when the AVR itself stops). No STATUS polling of its own then: the
+// link is the ground station's. --realtime paces a run without the pty too.
+//
 // A drive script has one line per stick command, repeated every 100 ms over
 // its window as EZ-GUI does:  FROM_S TO_S PITCH_US ROLL_US  (1000..2000 us,
 // 1500 centred; '#' starts a comment).
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <fstream>
+#include <limits>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -36,10 +47,15 @@ namespace {
 
 struct PilCliOptions {
   std::string spec_path, drive_path, fault, csv_path, vcd_path, build_dir, generated_dir;
-  double seconds = 5, initial_tilt_deg = 0, push_N_s = 0, push_at_s = 2.5, fault_at_s = 2.0;
+  double seconds = std::numeric_limits<double>::quiet_NaN();  // unset: 5 s, with --pty until Ctrl-C
+  double initial_tilt_deg = 0, push_N_s = 0, push_at_s = 2.5, fault_at_s = 2.0;
   double release_at_s = 1e9;
-  bool stand = false, unheld = false;
+  bool stand = false, unheld = false, pty = false, realtime = false;
 };
+
+// Set by SIGINT (Ctrl-C) while a --pty run goes on; the board stops at its next window.
+std::atomic<bool> g_interrupted{false};
+void on_sigint(int) { g_interrupted.store(true); }
 
 std::vector<RcFrame> read_drive_script(const std::string& path) {
   std::ifstream in(path);
@@ -110,6 +126,9 @@ void write_csv(const std::string& path, const PilRun& run) {
 PilOptions pil_options(const PilCliOptions& c, const RobotSpec& spec) {
   PilOptions o;
   o.seconds = c.seconds;
+  o.pty = c.pty;
+  o.pacing = c.pty || c.realtime ? Pacing::wall_clock : Pacing::as_fast_as_possible;
+  o.stop_request = &g_interrupted;
   o.initial_tilt_rad = radians_from_degrees(c.initial_tilt_deg);
   o.push_N_s = c.push_N_s;
   o.push_at_s = c.push_at_s;
@@ -120,7 +139,9 @@ PilOptions pil_options(const PilCliOptions& c, const RobotSpec& spec) {
   o.vcd_path = c.vcd_path;
   if (!c.drive_path.empty()) o.drive = read_drive_script(c.drive_path);
   apply_fault(c.fault, c.fault_at_s, spec, o);
-  for (double t = 0.05; t < c.seconds; t += 0.1) o.uart.push_back({t, msp_request(101)});
+  // On the pty, frames of our own would interleave with the ground station's.
+  if (!c.pty)
+    for (double t = 0.05; t < c.seconds; t += 0.1) o.uart.push_back({t, msp_request(101)});
   const bool stepper = spec.actuator.type == ActuatorType::stepper;
   std::string ns = spec.name;
   for (char& ch : ns) ch = ch == '-' ? '_' : ch;
@@ -134,11 +155,14 @@ void print_outcome(const PilRun& run, const faults::PilOutcome& outcome, const R
   const faults::Status& last = outcome.last_status;
   std::cout << fmt::format("upright pil {}: {:.2f} s simulated in {:.2f} s ({:.2f}x real time), stop: {}\n", spec.name,
                            run.simulated_s, run.wall_s, run.speed_ratio, run.stop_reason);
-  std::cout << fmt::format("  armed at {}  released {}  last STATUS: armed {} fault {}  fell {}\n",
+  // With --pty the ground station asks for STATUS; none may have come.
+  const bool answered = !faults::statuses(run).empty();
+  std::cout << fmt::format("  armed at {}  released {}  last STATUS: {}  fell {}\n",
                            armed_at > 0 ? fmt::format("{:.3f} s", armed_at) : "never",
                            run.released_at_s > 0 ? fmt::format("at {:.3f} s", run.released_at_s)
                                                  : run.released_at_s < 0 ? "never" : "unheld",
-                           last.armed ? "yes" : "no", last.fault,
+                           answered ? fmt::format("armed {} fault {}", last.armed ? "yes" : "no", last.fault)
+                                    : std::string("none asked for"),
                            run.fallen ? fmt::format("yes at {:.2f} s", run.fallen_at_s) : "no");
   const double period = spec.mcu.clock_hz / spec.mcu.control_rate_hz;
   for (const FunctionProfile& p : run.profiles)
@@ -164,9 +188,13 @@ void print_outcome(const PilRun& run, const faults::PilOutcome& outcome, const R
                              degrees_from_radians(spec.requirements.settling_band_rad));
 }
 
-void run_pil_command(const PilCliOptions& c) {
+void run_pil_command(const PilCliOptions& options) {
+  PilCliOptions c = options;
   const RobotSpec spec = load_spec(c.spec_path);
-  if (!(c.seconds > 0) || c.seconds > 600) throw Exit{2, "upright pil: --seconds must be in (0, 600]"};
+  if (std::isnan(c.seconds)) c.seconds = c.pty ? std::numeric_limits<double>::infinity() : 5;
+  else if (!(c.seconds > 0) || c.seconds > 600) throw Exit{2, "upright pil: --seconds must be in (0, 600]"};
+  if (c.pty && !c.drive_path.empty())
+    throw Exit{2, "upright pil: --drive and --pty both send frames on the one link: drive from the ground station"};
   if (std::fabs(c.initial_tilt_deg) >= 80) throw Exit{2, "upright pil: --initial-tilt-deg must be within +-80"};
   std::cerr << fmt::format("upright pil {}: building the firmware\n", spec.name);
   const avr::FirmwareBuild build = avr::build_firmware(
@@ -174,11 +202,15 @@ void run_pil_command(const PilCliOptions& c) {
 
   const PilOptions o = pil_options(c, spec);
 
-  std::cerr << fmt::format("upright pil {}: running {} for {:.1f} s on the {}\n", spec.name, build.elf, c.seconds,
+  std::cerr << fmt::format("upright pil {}: running {} {} on the {}\n", spec.name, build.elf,
+                           std::isinf(c.seconds) ? std::string("until Ctrl-C") : fmt::format("for {:.1f} s", c.seconds),
                            c.stand ? "stand" : "floor");
+  if (c.pty) std::signal(SIGINT, on_sigint);
   PilBoard board(spec, build.elf, o);
+  if (c.pty) std::cout << "pty: " << board.record().pty_path << std::endl;  // flushed: a ground station waits for it
   for (double t = 1; !board.stopped(); t += 1) {
     board.run_until(std::min(t, c.seconds));
+    if (board.record().trajectory.empty()) break;  // interrupted before the first window
     const PilSample& s = board.record().trajectory.back();
     std::cerr << fmt::format("  t {:5.2f} s  tilt {:6.2f} deg  drivers {}\n", s.avr_time_s, degrees_from_radians(s.tilt_rad),
                              s.drivers_enabled ? "on" : "off");
@@ -189,7 +221,9 @@ void run_pil_command(const PilCliOptions& c) {
 
   const faults::PilOutcome outcome = faults::pil_outcome(run, spec);
   print_outcome(run, outcome, spec);
-  if (run.stop_reason != "time") throw Exit{1, "upright pil: the AVR stopped: " + run.stop_reason};
+  const bool ended_by_user = run.stop_reason == "time" || run.stop_reason == "interrupted";
+  if (!ended_by_user) throw Exit{1, "upright pil: the AVR stopped: " + run.stop_reason};
+  if (c.pty) return;  // a ground station's session: what the robot did was the user's doing
   if (run.fallen) throw Exit{1, "upright pil: the robot fell"};
   if (c.fault.empty()) {
     if (outcome.armed_at_s < 0)
@@ -204,7 +238,7 @@ void run_pil_command(const PilCliOptions& c) {
 void add_pil_command(CLI::App& app) {
   const auto [cmd, o] = add_spec_command(
       app, "pil", "Run the firmware ELF on the simulated ATmega328P wired to the simulated robot", run_pil_command);
-  cmd->add_option("--seconds", o->seconds, "simulated time (default 5 s)");
+  cmd->add_option("--seconds", o->seconds, "simulated time (default 5 s; with --pty until Ctrl-C)");
   cmd->add_option("--initial-tilt-deg", o->initial_tilt_deg,
                   "initial tilt of the plant, degrees (held there by hand until the firmware arms)");
   cmd->add_flag("--unheld", o->unheld, "no hand: the robot is let go at t = 0 (the firmware then cannot arm from a tilt)");
@@ -219,6 +253,10 @@ void add_pil_command(CLI::App& app) {
   cmd->add_flag("--stand", o->stand, "body clamped on a stand, wheels free (bench test)");
   cmd->add_option("--csv", o->csv_path, "write one row per millisecond to this file");
   cmd->add_option("--vcd", o->vcd_path, "write a GTKWave trace of the pins to this file");
+  cmd->add_flag("--pty", o->pty,
+                "connect the HC-05 to a pseudo-terminal for a ground station (prints its path; real time, "
+                "until Ctrl-C)");
+  cmd->add_flag("--realtime", o->realtime, "pace the AVR clock to the wall clock");
   add_firmware_build_dir_option(*cmd, o->build_dir);
   add_generated_dir_option(*cmd, o->generated_dir);
 }

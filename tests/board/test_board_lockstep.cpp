@@ -1,6 +1,9 @@
-// The plant and the AVR in one clock, the trace, and the speed figure.
+// The plant and the AVR in one clock, the trace, the speed figure, the
+// wall-clock pacing and the stop request.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -52,6 +55,34 @@ TEST(PilBoardLockstep, StopsWhenTheRobotHasFallen) {
   EXPECT_EQ(run.stop_reason, "fallen");
   EXPECT_LT(run.fallen_at_s, 1.5);
   EXPECT_NEAR(run.simulated_s, run.fallen_at_s, 1e-3);
+}
+
+// Pacing::wall_clock: the AVR never runs ahead of the wall clock (the stand
+// board alone runs several times faster), and a long way behind only on a
+// host too slow for it.
+TEST(PilBoardLockstep, WallClockPacingKeepsTheAvrToRealTime) {
+  PilOptions options = bench_options();
+  options.pacing = Pacing::wall_clock;
+  PilBoard board(seed_spec(), test_firmware(), options);
+  const auto started = std::chrono::steady_clock::now();
+  board.run_until(0.5);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_NEAR(board.time_s(), 0.5, 1e-3);
+  EXPECT_GE(wall_s, 0.5 - 2e-3);  // the first window runs before the pacing's clock starts
+  EXPECT_LT(wall_s, 1.0);
+}
+
+// A stop request (what a SIGINT handler sets) ends the run at the next window.
+TEST(PilBoardLockstep, AStopRequestEndsTheRunInterrupted) {
+  std::atomic<bool> stop{false};
+  PilOptions options = bench_options();
+  options.stop_request = &stop;
+  PilBoard board(seed_spec(), test_firmware(), options);
+  EXPECT_TRUE(board.run_until(0.05));
+  stop.store(true);
+  EXPECT_FALSE(board.run_until(1.0));
+  EXPECT_NEAR(board.time_s(), 0.05, 1e-3);
+  EXPECT_EQ(board.finish().stop_reason, "interrupted");
 }
 
 TEST(PilBoardLockstep, SpeedRatioIsReported) {

@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <optional>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include <simavr/avr_adc.h>
 #include <simavr/avr_twi.h>
@@ -78,6 +80,8 @@ class PilBoard::Impl {
   bool stopped_ = false;
   std::chrono::steady_clock::duration wall_{};
   std::clock_t cpu_ticks_ = 0;
+  // Pacing::wall_clock: the wall-clock instant of AVR time 0, set at the first window.
+  std::optional<std::chrono::steady_clock::time_point> paced_from_;
 
  private:
   bool is_stepper() const { return spec_.actuator.type == ActuatorType::stepper; }
@@ -94,6 +98,7 @@ class PilBoard::Impl {
   void record_sample();
   void open_vcd();
   void queue_script();
+  void pace(double avr_time_s);
 };
 
 namespace {
@@ -358,11 +363,37 @@ void PilBoard::Impl::record_sample() {
   record_.trajectory.push_back(s);
 }
 
+// A board faster than the wall clock waits at the end of each window, so a
+// ground station sees the link's replies in real time. One that falls
+// behind (a slow host, a stalled process) by more than kPacingSlack runs
+// on from where it is instead of racing to catch up, which would bunch
+// the replies of the lost time together.
+void PilBoard::Impl::pace(double avr_time_s) {
+  using Clock = std::chrono::steady_clock;
+  constexpr std::chrono::milliseconds kPacingSlack{100};
+  const Clock::time_point now = Clock::now();
+  const auto avr_time = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(avr_time_s));
+  if (!paced_from_ || now - (*paced_from_ + avr_time) > kPacingSlack) paced_from_ = now - avr_time;
+  const Clock::time_point due = *paced_from_ + avr_time;
+  if (due > now) std::this_thread::sleep_until(due);
+}
+
 bool PilBoard::Impl::run_until(double time_s) {
   const auto wall_start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
-  const auto target = static_cast<std::uint64_t>(std::llround(time_s * machine_.clock_hz()));
-  while (!stopped_ && windows_done_ * window_cycles_ < target) run_window();
+  // A time beyond any run (e.g. infinity: until stopped) saturates instead of overflowing the cast.
+  const double target_cycles = std::max(0.0, time_s * machine_.clock_hz());
+  const std::uint64_t target =
+      target_cycles >= 9e18 ? UINT64_MAX : static_cast<std::uint64_t>(std::llround(target_cycles));
+  while (!stopped_ && windows_done_ * window_cycles_ < target) {
+    if (options_.stop_request && options_.stop_request->load()) {
+      stopped_ = true;
+      record_.stop_reason = "interrupted";
+      break;
+    }
+    run_window();
+    if (options_.pacing == Pacing::wall_clock) pace(now_s());
+  }
   wall_ += std::chrono::steady_clock::now() - wall_start;
   cpu_ticks_ += std::clock() - cpu_start;
   return !stopped_;

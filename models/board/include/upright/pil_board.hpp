@@ -30,6 +30,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -87,6 +88,12 @@ struct Hand {
   double release_at_s = 1e9;          // at the latest
 };
 
+// How the board's AVR clock relates to the wall clock.
+enum class Pacing {
+  as_fast_as_possible,  // tests, campaigns
+  wall_clock,           // a ground station on the pty: one AVR second per wall second at most
+};
+
 struct PilOptions {
   double seconds = 1;
   double initial_tilt_rad = 0;
@@ -107,6 +114,10 @@ struct PilOptions {
   bool stop_when_fallen = true;
   std::string vcd_path;                // GTKWave trace of the board's pins; empty: none
   bool pty = false;                    // connect the UART to a pseudo-terminal too
+  Pacing pacing = Pacing::as_fast_as_possible;
+  // Checked at every lock-step window: once it reads true the run stops
+  // ("interrupted"), e.g. set by a SIGINT handler. Null: never.
+  const std::atomic<bool>* stop_request = nullptr;
   // The EEPROM at power-on: empty, the ELF's .eeprom section (a fresh
   // flash); else a previous board's eeprom_image() (a power cycle).
   std::vector<std::uint8_t> eeprom_image;
@@ -208,7 +219,7 @@ struct PilRun {
   bool fallen = false;
   double fallen_at_s = 0;
   double released_at_s = 0;            // AVR time the hand let go (0: not held; negative: never let go)
-  std::string stop_reason;             // "time", "fallen", "avr crashed", "avr done"
+  std::string stop_reason;             // "time", "fallen", "avr crashed", "avr done", "interrupted"
   double simulated_s = 0;
   double wall_s = 0;
   double speed_ratio = 0;              // simulated seconds per wall second
