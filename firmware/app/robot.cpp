@@ -388,7 +388,9 @@ void robot_init() {
   g_telemetry.ident.version = 230;     // MultiWii 2.3 protocol level, as EZ-GUI expects
   g_telemetry.ident.multitype = 3;     // QUADX: what BalancingWii reports
   g_telemetry.ident.msp_version = 0;
-  g_telemetry.ident.capability = 0;
+  // MultiWii 2.3 gives meaning to capability bits 0..4 and 28..31 only; the
+  // config id in bits 8..23 lets a plain MultiWii ground station tell builds apart.
+  g_telemetry.ident.capability = static_cast<uint32_t>(kConfigId) << 8;
   g_telemetry.upright_version = {UPRIGHT_FIRMWARE_VERSION_MAJOR, UPRIGHT_FIRMWARE_VERSION_MINOR,
                                  UPRIGHT_FIRMWARE_VERSION_PATCH, kConfigId, UPRIGHT_SPEC_SHA32};
   for (uint8_t i = 0; i < kMspChannels; ++i) {

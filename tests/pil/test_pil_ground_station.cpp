@@ -69,6 +69,7 @@ TEST(PilGroundStation, TelemetryOverThePtyAndGarbageBytes) {
   ASSERT_TRUE(ident && !ident->error && ident->payload.size() == 7u);
   EXPECT_EQ(ident->payload[0], 230);  // MultiWii 2.3, what EZ-GUI expects
   EXPECT_EQ(ident->payload[1], 3);
+  EXPECT_EQ(le16(ident->payload, 4), config_id_of_the_build());  // capability bits 8..23
 
   const auto version = b.station.ask(kUprightVersion);
   ASSERT_TRUE(version && !version->error && version->payload.size() == 9u);
