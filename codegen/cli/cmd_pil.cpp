@@ -108,18 +108,31 @@ void apply_fault(const std::string& name, double at_s, const RobotSpec& spec, Pi
   o.sensor_faults.push_back({at_s, f});
 }
 
-void write_csv(const std::string& path, const PilRun& run) {
-  std::ofstream out(path);
-  if (!out) throw Exit{2, "upright pil: cannot write " + path};
-  out << "time_s,tilt_deg,tilt_rate_dps,wheel_left_rad,wheel_right_rad,wheel_rate_left_rad_s,"
-         "wheel_rate_right_rad_s,microsteps_left,microsteps_right,duty_left,duty_right,encoder_left,encoder_right,"
-         "drivers_enabled\n";
-  for (const PilSample& s : run.trajectory)
-    out << fmt::format("{:.4f},{:.5f},{:.4f},{:.5f},{:.5f},{:.4f},{:.4f},{},{},{:.4f},{:.4f},{},{},{}\n", s.avr_time_s,
-                       degrees_from_radians(s.tilt_rad), degrees_from_radians(s.tilt_rate_rad_s), s.wheel_rad[0], s.wheel_rad[1],
-                       s.wheel_rate_rad_s[0], s.wheel_rate_rad_s[1], s.microsteps[0], s.microsteps[1], s.duty[0],
-                       s.duty[1], s.encoder_counts[0], s.encoder_counts[1], s.drivers_enabled ? 1 : 0);
-}
+// The board's samples, one row per lock-step window, written as they come
+// (a --pty session) or at the end. No path: nothing.
+class CsvLog {
+ public:
+  explicit CsvLog(const std::string& path) {
+    if (path.empty()) return;
+    out_.open(path);
+    if (!out_) throw Exit{2, "upright pil: cannot write " + path};
+    out_ << "time_s,tilt_deg,tilt_rate_dps,wheel_left_rad,wheel_right_rad,wheel_rate_left_rad_s,"
+            "wheel_rate_right_rad_s,microsteps_left,microsteps_right,duty_left,duty_right,encoder_left,encoder_right,"
+            "drivers_enabled\n";
+  }
+  void write(const std::vector<PilSample>& samples) {
+    if (!out_.is_open()) return;
+    for (const PilSample& s : samples)
+      out_ << fmt::format("{:.4f},{:.5f},{:.4f},{:.5f},{:.5f},{:.4f},{:.4f},{},{},{:.4f},{:.4f},{},{},{}\n", s.avr_time_s,
+                          degrees_from_radians(s.tilt_rad), degrees_from_radians(s.tilt_rate_rad_s), s.wheel_rad[0],
+                          s.wheel_rad[1], s.wheel_rate_rad_s[0], s.wheel_rate_rad_s[1], s.microsteps[0], s.microsteps[1],
+                          s.duty[0], s.duty[1], s.encoder_counts[0], s.encoder_counts[1], s.drivers_enabled ? 1 : 0);
+    out_.flush();
+  }
+
+ private:
+  std::ofstream out_;
+};
 
 // The board's options from the command's: the hand, the mount, the drive
 // script and fault, STATUS polled every 100 ms, the control step profiled.
@@ -128,6 +141,7 @@ PilOptions pil_options(const PilCliOptions& c, const RobotSpec& spec) {
   o.seconds = c.seconds;
   o.pty = c.pty;
   o.pacing = c.pty || c.realtime ? Pacing::wall_clock : Pacing::as_fast_as_possible;
+  o.byte_logs = c.pty ? ByteLogs::dropped : ByteLogs::kept;  // a session of hours; nothing reads them
   o.stop_request = &g_interrupted;
   o.initial_tilt_rad = radians_from_degrees(c.initial_tilt_deg);
   o.push_N_s = c.push_N_s;
@@ -150,7 +164,10 @@ PilOptions pil_options(const PilCliOptions& c, const RobotSpec& spec) {
   return o;
 }
 
-void print_outcome(const PilRun& run, const faults::PilOutcome& outcome, const RobotSpec& spec) {
+// Without an outcome (a --pty session, whose samples went to the CSV) the
+// run's figures only.
+void print_outcome(const PilRun& run, const faults::PilOutcome* closed_loop, const RobotSpec& spec) {
+  const faults::PilOutcome outcome = closed_loop ? *closed_loop : faults::PilOutcome{};
   const double armed_at = outcome.armed_at_s;
   const faults::Status& last = outcome.last_status;
   std::cout << fmt::format("upright pil {}: {:.2f} s simulated in {:.2f} s ({:.2f}x real time), stop: {}\n", spec.name,
@@ -158,7 +175,8 @@ void print_outcome(const PilRun& run, const faults::PilOutcome& outcome, const R
   // With --pty the ground station asks for STATUS; none may have come.
   const bool answered = !faults::statuses(run).empty();
   std::cout << fmt::format("  armed at {}  released {}  last STATUS: {}  fell {}\n",
-                           armed_at > 0 ? fmt::format("{:.3f} s", armed_at) : "never",
+                           !closed_loop ? std::string("(see the CSV)")
+                           : armed_at > 0 ? fmt::format("{:.3f} s", armed_at) : std::string("never"),
                            run.released_at_s > 0 ? fmt::format("at {:.3f} s", run.released_at_s)
                                                  : run.released_at_s < 0 ? "never" : "unheld",
                            answered ? fmt::format("armed {} fault {}", last.armed ? "yes" : "no", last.fault)
@@ -172,6 +190,7 @@ void print_outcome(const PilRun& run, const faults::PilOutcome& outcome, const R
     std::cout << fmt::format("  CPU load of the loop at {:.0f} Hz: {:.1f} % mean, {:.1f} % worst\n",
                              spec.mcu.control_rate_hz, 100 * run.profiles[1].mean_cycles / period,
                              100.0 * run.profiles[1].max_cycles / period);
+  if (!closed_loop) return;
   if (armed_at > 0 && !run.fallen) {
     const double band = spec.requirements.settling_band_rad;
     const double last_out = outcome.last_outside_band_s;
@@ -208,19 +227,29 @@ void run_pil_command(const PilCliOptions& options) {
   if (c.pty) std::signal(SIGINT, on_sigint);
   PilBoard board(spec, build.elf, o);
   if (c.pty) std::cout << "pty: " << board.record().pty_path << std::endl;  // flushed: a ground station waits for it
+  CsvLog csv(c.csv_path);
+  // A --pty session may last hours: its samples go to the CSV as they come
+  // instead of staying in memory (about 0.13 MB a simulated second).
+  const bool stream = c.pty;
+  std::vector<PilSample> taken;
   for (double t = 1; !board.stopped(); t += 1) {
     board.run_until(std::min(t, c.seconds));
-    if (board.record().trajectory.empty()) break;  // interrupted before the first window
-    const PilSample& s = board.record().trajectory.back();
+    if (stream) {
+      taken = board.take_samples();
+      csv.write(taken);
+    }
+    const std::vector<PilSample>& samples = stream ? taken : board.record().trajectory;
+    if (samples.empty()) break;  // interrupted before the first window
+    const PilSample& s = samples.back();
     std::cerr << fmt::format("  t {:5.2f} s  tilt {:6.2f} deg  drivers {}\n", s.avr_time_s, degrees_from_radians(s.tilt_rad),
                              s.drivers_enabled ? "on" : "off");
     if (t >= c.seconds) break;
   }
   const PilRun run = board.finish();
-  if (!c.csv_path.empty()) write_csv(c.csv_path, run);
+  csv.write(stream ? board.take_samples() : run.trajectory);
 
   const faults::PilOutcome outcome = faults::pil_outcome(run, spec);
-  print_outcome(run, outcome, spec);
+  print_outcome(run, stream ? nullptr : &outcome, spec);
   const bool ended_by_user = run.stop_reason == "time" || run.stop_reason == "interrupted";
   if (!ended_by_user) throw Exit{1, "upright pil: the AVR stopped: " + run.stop_reason};
   if (c.pty) return;  // a ground station's session: what the robot did was the user's doing

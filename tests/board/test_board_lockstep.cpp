@@ -85,6 +85,31 @@ TEST(PilBoardLockstep, AStopRequestEndsTheRunInterrupted) {
   EXPECT_EQ(board.finish().stop_reason, "interrupted");
 }
 
+// A long session's record (ByteLogs::dropped, take_samples): the UART bytes
+// and I2C transactions are counted but not kept, and the samples are handed
+// over as they come, so nothing grows with the run's length.
+TEST(PilBoardLockstep, DroppedByteLogsAndTakenSamplesKeepALongRunSmall) {
+  PilOptions options = bench_options();
+  options.byte_logs = ByteLogs::dropped;
+  for (int i = 0; i < 10; ++i) options.uart.push_back({0.01 + 0.02 * i, {'b'}});  // a burst read each, 16 bytes back
+  PilBoard board(seed_spec(), test_firmware(), options);
+  board.run_until(0.15);
+  const std::vector<PilSample> first = board.take_samples();
+  board.run_until(0.25);
+  const std::vector<PilSample> second = board.take_samples();
+  ASSERT_EQ(first.size(), 150u);
+  ASSERT_EQ(second.size(), 100u);
+  EXPECT_NEAR(second.front().avr_time_s, 0.151, 1e-6);
+  EXPECT_TRUE(board.record().trajectory.empty());
+  const PilRun run = board.finish();
+  EXPECT_EQ(run.counters.uart_rx_delivered, 10u);
+  EXPECT_EQ(run.counters.uart_tx_bytes, 160u);
+  EXPECT_GE(run.counters.twi_starts, 20u);  // address write, repeated START to read, per request
+  EXPECT_TRUE(run.uart_rx.empty());
+  EXPECT_TRUE(run.uart_tx.empty());
+  EXPECT_LE(run.twi.size(), 1u);
+}
+
 TEST(PilBoardLockstep, SpeedRatioIsReported) {
   PilOptions options;
   options.seconds = 1.0;

@@ -99,6 +99,7 @@ class PilBoard::Impl {
   void open_vcd();
   void queue_script();
   void pace(double avr_time_s);
+  void drop_byte_logs();
 };
 
 namespace {
@@ -378,6 +379,14 @@ void PilBoard::Impl::pace(double avr_time_s) {
   if (due > now) std::this_thread::sleep_until(due);
 }
 
+// Between windows no I2C transaction is being logged but the last, which a
+// START in the previous window may have left open: it stays.
+void PilBoard::Impl::drop_byte_logs() {
+  record_.uart_rx.clear();
+  record_.uart_tx.clear();
+  if (record_.twi.size() > 1) record_.twi.erase(record_.twi.begin(), record_.twi.end() - 1);
+}
+
 bool PilBoard::Impl::run_until(double time_s) {
   const auto wall_start = std::chrono::steady_clock::now();
   const std::clock_t cpu_start = std::clock();
@@ -392,6 +401,7 @@ bool PilBoard::Impl::run_until(double time_s) {
       break;
     }
     run_window();
+    if (options_.byte_logs == ByteLogs::dropped) drop_byte_logs();
     if (options_.pacing == Pacing::wall_clock) pace(now_s());
   }
   wall_ += std::chrono::steady_clock::now() - wall_start;
@@ -460,6 +470,11 @@ void PilBoard::set_sensor_faults(const Mpu6050Faults& faults) { impl_->set_senso
 double PilBoard::time_s() const { return impl_->now_s(); }
 bool PilBoard::stopped() const { return impl_->stopped_; }
 const PilRun& PilBoard::record() const { return impl_->record_; }
+std::vector<PilSample> PilBoard::take_samples() {
+  std::vector<PilSample> samples;
+  samples.swap(impl_->record_.trajectory);
+  return samples;
+}
 PilRun PilBoard::finish() { return impl_->finish(); }
 const Mpu6050& PilBoard::sensor() const { return impl_->chip_; }
 const Plant& PilBoard::plant() const { return impl_->plant_; }

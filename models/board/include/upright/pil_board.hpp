@@ -94,6 +94,13 @@ enum class Pacing {
   wall_clock,           // a ground station on the pty: one AVR second per wall second at most
 };
 
+// What the board keeps of the link and the bus in PilRun (the counters count
+// either way).
+enum class ByteLogs {
+  kept,     // uart_rx, uart_tx and twi hold the whole run: tests read them
+  dropped,  // emptied at every window: a session of hours on the pty (msp_replies stay)
+};
+
 struct PilOptions {
   double seconds = 1;
   double initial_tilt_rad = 0;
@@ -118,6 +125,7 @@ struct PilOptions {
   // Checked at every lock-step window: once it reads true the run stops
   // ("interrupted"), e.g. set by a SIGINT handler. Null: never.
   const std::atomic<bool>* stop_request = nullptr;
+  ByteLogs byte_logs = ByteLogs::kept;
   // The EEPROM at power-on: empty, the ELF's .eeprom section (a fresh
   // flash); else a previous board's eeprom_image() (a power cycle).
   std::vector<std::uint8_t> eeprom_image;
@@ -250,6 +258,9 @@ class PilBoard {
   double time_s() const;               // AVR time
   bool stopped() const;
   const PilRun& record() const;        // filled as the run goes
+  // Hands over the samples recorded since the last call (record().trajectory
+  // then starts empty again), for a caller that writes them as the run goes.
+  std::vector<PilSample> take_samples();
   PilRun finish();                     // closes traces, fills the timing figures
   const Mpu6050& sensor() const;
   const Plant& plant() const;
