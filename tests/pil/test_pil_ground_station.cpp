@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <random>
 #include <thread>
 
@@ -192,8 +193,10 @@ TEST(PilGroundStation, SetPidChangesTheResponseAndEepromWriteSurvivesAPowerCycle
   ASSERT_GT(generated.released_at_s, 0);
   ASSERT_GT(stiffer.released_at_s, 0);
   // Leaning forward, both drive forward under the body; the stiffer angle
-  // loop much further (measured: 0.134 and 0.294 rad; at 150 % the robot
+  // loop much further (measured: 0.149 and 0.320 rad; at 150 % the robot
   // then overshoots and rocks, which later samples would show instead).
+  std::cout << "wheel travel 0.05 s after the release: " << generated.wheel_travel_rad << " rad at 100 % P, "
+            << stiffer.wheel_travel_rad << " rad at 150 %\n";
   EXPECT_GT(generated.wheel_travel_rad, 0.05);
   EXPECT_GT(stiffer.wheel_travel_rad, 1.5 * generated.wheel_travel_rad)
       << "generated " << generated.wheel_travel_rad << " rad, 150 % P " << stiffer.wheel_travel_rad << " rad";
@@ -238,6 +241,8 @@ TEST(PilGroundStation, SetRawRcDrivesTheRobotTheCommandedWay) {
   const double forward_m_s = ground_speed_m_s(spec, b.board.record().trajectory.back());
   drive(1300, 2.0);
   const double backward_m_s = ground_speed_m_s(spec, b.board.record().trajectory.back());
+  std::cout << "ground speed after 1.5 s of pitch 1700 us: " << forward_m_s << " m/s, after 2 s of 1300 us: "
+            << backward_m_s << " m/s\n";
   EXPECT_GT(forward_m_s, 0.05);
   EXPECT_LT(backward_m_s, -0.05);
   EXPECT_LT(std::fabs(b.board.record().trajectory.back().tilt_rad), radians_from_degrees(15));  // still up
