@@ -325,5 +325,21 @@ TEST(PilGroundStationCommand, PrintsThePtyAnswersAndCtrlCExitsZeroWithTheCsv) {
   EXPECT_NEAR(rows, last_s * 1000, 2);
 }
 
+// A drive script would put frames of its own on the ground station's link:
+// refused before anything runs, with exit 2 and the options named.
+TEST(PilGroundStationCommand, RefusesADriveScriptOnThePty) {
+  const std::string command = std::string(UPRIGHT_EXE) + " pil " + UPRIGHT_SEED_SPEC + " --pty --drive /dev/null 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[256];
+  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pclose(pipe);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2) << output;
+  EXPECT_NE(output.find("--drive and --pty"), std::string::npos) << output;
+  EXPECT_EQ(output.find("pty: "), std::string::npos) << output;
+}
+
 }  // namespace
 }  // namespace upright::test
