@@ -98,12 +98,15 @@ TEST(PilGroundStation, TelemetryOverThePtyAndGarbageBytes) {
   EXPECT_NEAR(norm / lsb_per_g, 1.0, 0.05);
   const double lsb_per_dps = 32768.0 / spec.imu.gyro_range_dps;
   for (std::size_t axis = 0; axis < 3; ++axis)
-    EXPECT_LT(std::abs(signed_le16(imu->payload, 6 + 2 * axis)) / lsb_per_dps, 5.0) << "gyro axis " << axis;  // bias and noise
+    // RAW_IMU is raw: held still, the gyro reads the spec's bias (up to 2 deg/s) and noise.
+    EXPECT_NEAR(signed_le16(imu->payload, 6 + 2 * axis) / lsb_per_dps,
+                degrees_from_radians(spec.imu.gyro_bias_rad_s[axis]), 0.3)
+        << "gyro axis " << axis;
 
   // ATTITUDE once the filter has settled on the held tilt (before the firmware arms and the hand lets go).
   // ATTITUDE: the firmware's estimate, held at the tilt (before it arms and
   // the hand lets go), then balancing. Each is off the true tilt by the
-  // accelerometer's zero error (about 1.4 deg with this chip's seed; no
+  // accelerometer's zero error (the spec's 25 mg on x: 1.4 deg; no
   // ACC_CALIBRATION was asked for), so the change between the two is compared.
   b.board.run_until(1.5);
   ASSERT_TRUE(b.board.record().trajectory.back().held);
