@@ -18,6 +18,7 @@
 
 #include "ground_station_client.hpp"
 #include "pil_test_support.hpp"
+#include "upright/design_file.hpp"
 
 namespace upright::test {
 namespace {
@@ -152,11 +153,11 @@ TEST(PilGroundStation, TelemetryOverThePtyAndGarbageBytes) {
   EXPECT_EQ(b.station.bad_checksums(), 0u);
 }
 
-// SET_PID at 150 % of the angle loop's P (the pitch row) before the firmware
-// arms: after the hand lets go at the held tilt, the wheels' response to
-// the tilt is measurably stronger than with the generated gains; EEPROM_WRITE
-// stores it, and a power cycle (a new board with the old one's EEPROM)
-// starts with it.
+// SET_PID at the top of the angle loop's P band (the pitch row; the design's
+// live-tuning band) before the firmware arms: after the hand lets go at the
+// held tilt, the wheels' response to the tilt is measurably stronger than
+// with the generated gains; EEPROM_WRITE stores it, and a power cycle (a new
+// board with the old one's EEPROM) starts with it.
 struct ReleaseResponse {
   double released_at_s = 0;
   double wheel_travel_rad = 0;  // the wheels' mean angle 0.05 s after the release, from it
@@ -190,19 +191,26 @@ ReleaseResponse release_response(int pitch_p_percent) {
   return r;
 }
 
+int angle_kp_band_top() {
+  for (const GainBand& b : read_design_file(UPRIGHT_SEED_DESIGN).live_tuning_bands)
+    if (b.gain == "angle_kp") return b.high_percent;
+  throw std::runtime_error("no angle_kp band in the seed's design");
+}
+
 TEST(PilGroundStation, SetPidChangesTheResponseAndEepromWriteSurvivesAPowerCycle) {
+  const int top = angle_kp_band_top();
+  ASSERT_GT(top, 100) << "the seed's angle kp band leaves no room above the tuned value";
   const ReleaseResponse generated = release_response(100);
-  const ReleaseResponse stiffer = release_response(150);
+  const ReleaseResponse stiffer = release_response(top);
   ASSERT_GT(generated.released_at_s, 0);
   ASSERT_GT(stiffer.released_at_s, 0);
   // Leaning forward, both drive forward under the body; the stiffer angle
-  // loop much further (measured: 0.149 and 0.320 rad; at 150 % the robot
-  // then overshoots and rocks, which later samples would show instead).
+  // loop further, by at least half the gain's change.
   std::cout << "wheel travel 0.05 s after the release: " << generated.wheel_travel_rad << " rad at 100 % P, "
-            << stiffer.wheel_travel_rad << " rad at 150 %\n";
+            << stiffer.wheel_travel_rad << " rad at " << top << " %\n";
   EXPECT_GT(generated.wheel_travel_rad, 0.05);
-  EXPECT_GT(stiffer.wheel_travel_rad, 1.5 * generated.wheel_travel_rad)
-      << "generated " << generated.wheel_travel_rad << " rad, 150 % P " << stiffer.wheel_travel_rad << " rad";
+  EXPECT_GT(stiffer.wheel_travel_rad, (1 + 0.5 * (top - 100) / 100.0) * generated.wheel_travel_rad)
+      << "generated " << generated.wheel_travel_rad << " rad, " << top << " % P " << stiffer.wheel_travel_rad << " rad";
 
   PilOptions cycled = held_on_the_floor();
   cycled.eeprom_image = stiffer.eeprom;
@@ -210,7 +218,7 @@ TEST(PilGroundStation, SetPidChangesTheResponseAndEepromWriteSurvivesAPowerCycle
   b.board.run_until(kFirmwareUp_s);
   const auto pid = b.station.ask(kPid);
   ASSERT_TRUE(pid && !pid->error && pid->payload.size() == 30u);
-  EXPECT_EQ(pid->payload[3], 150);   // pitch P, stored
+  EXPECT_EQ(pid->payload[3], top);   // pitch P, stored
   EXPECT_EQ(pid->payload[27], 100);  // vel P, as it was
 }
 
