@@ -36,7 +36,9 @@
 
 #include "commands.hpp"
 #include "project_paths.hpp"
+#include "upright/controller_log.hpp"
 #include "upright/firmware_build.hpp"
+#include "upright/generate.hpp"
 #include "upright/pil_board.hpp"
 #include "upright/pil_outcome.hpp"
 #include "upright/spec_loader.hpp"
@@ -46,7 +48,7 @@ namespace upright::cli {
 namespace {
 
 struct PilCliOptions {
-  std::string spec_path, drive_path, fault, csv_path, vcd_path, build_dir, generated_dir;
+  std::string spec_path, drive_path, fault, csv_path, vcd_path, log_path, build_dir, generated_dir;
   double seconds = std::numeric_limits<double>::quiet_NaN();  // unset: 5 s, with --pty until Ctrl-C
   double initial_tilt_deg = 0, push_N_s = 0, push_at_s = 2.5, fault_at_s = 2.0;
   double release_at_s = 1e9;
@@ -157,9 +159,9 @@ PilOptions pil_options(const PilCliOptions& c, const RobotSpec& spec) {
   if (!c.pty)
     for (double t = 0.05; t < c.seconds; t += 0.1) o.uart.push_back({t, msp_request(101)});
   const bool stepper = spec.actuator.type == ActuatorType::stepper;
-  std::string ns = spec.name;
-  for (char& ch : ns) ch = ch == '-' ? '_' : ch;
+  const std::string ns = fixedpoint::robot_identifier(spec.name);
   o.profile_functions = {ns + "::step", "upright::fw::robot_step"};
+  if (!c.log_path.empty()) o.trace_controller_namespace = ns;
   if (stepper) o.profile_functions.push_back("__vector_11");
   return o;
 }
@@ -212,6 +214,8 @@ void run_pil_command(const PilCliOptions& options) {
   const RobotSpec spec = load_spec(c.spec_path);
   if (std::isnan(c.seconds)) c.seconds = c.pty ? std::numeric_limits<double>::infinity() : 5;
   else if (!(c.seconds > 0) || c.seconds > 600) throw Exit{2, "upright pil: --seconds must be in (0, 600]"};
+  if (c.pty && !c.log_path.empty())
+    throw Exit{2, "upright pil: --log keeps every control step in memory: not for a --pty session"};
   if (c.pty && !c.drive_path.empty())
     throw Exit{2, "upright pil: --drive and --pty both send frames on the one link: drive from the ground station"};
   if (std::fabs(c.initial_tilt_deg) >= 80) throw Exit{2, "upright pil: --initial-tilt-deg must be within +-80"};
@@ -247,6 +251,10 @@ void run_pil_command(const PilCliOptions& options) {
   }
   const PilRun run = board.finish();
   csv.write(stream ? board.take_samples() : run.trajectory);
+  if (!c.log_path.empty()) {
+    verify::write_controller_log(c.log_path, spec, run.controller_trace);
+    std::cout << fmt::format("wrote {} (the controller's calls: `upright replay` replays them)\n", c.log_path);
+  }
 
   const faults::PilOutcome outcome = faults::pil_outcome(run, spec);
   print_outcome(run, stream ? nullptr : &outcome, spec);
@@ -282,6 +290,8 @@ void add_pil_command(CLI::App& app) {
   cmd->add_flag("--stand", o->stand, "body clamped on a stand, wheels free (bench test)");
   cmd->add_option("--csv", o->csv_path, "write one row per millisecond to this file");
   cmd->add_option("--vcd", o->vcd_path, "write a GTKWave trace of the pins to this file");
+  cmd->add_option("--log", o->log_path,
+                  "write the generated controller's calls (inputs and outputs, raw) to this file, for `upright replay`");
   cmd->add_flag("--pty", o->pty,
                 "connect the HC-05 to a pseudo-terminal for a ground station (prints its path; real time, "
                 "until Ctrl-C)");

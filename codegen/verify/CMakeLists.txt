@@ -8,7 +8,8 @@ add_library(upright_verify
   src/sil_closed_loop.cpp
   src/pil_vectors.cpp
   src/pil_level.cpp
-  src/plant_measurement.cpp)
+  src/plant_measurement.cpp
+  src/controller_log.cpp)
 target_include_directories(upright_verify PUBLIC include)
 target_link_libraries(upright_verify PUBLIC upright_plant upright_sensors upright_controller upright_tuner
   upright_fixedpoint upright_board PRIVATE fmt::fmt OpenMP::OpenMP_CXX)

@@ -1,5 +1,7 @@
 #include "app/controller_port.hpp"
 
+#include <stddef.h>
+
 #include "controller.hpp"
 #include "upright_firmware_config.hpp"
 
@@ -11,6 +13,15 @@ namespace gen = UPRIGHT_GENERATED_NAMESPACE;
 
 static_assert(UPRIGHT_GENERATED_DC_MOTOR == UPRIGHT_CONFIG_DC_MOTOR,
               "the generated controller and the firmware config are for different actuators");
+
+// The PIL board's controller trace reads Inputs and Outputs at these offsets
+// (models/board/src/controller_tracer.cpp).
+static_assert(offsetof(gen::Inputs, gyro_y) == 4 && offsetof(gen::Inputs, wheel_counts_left) == 6 &&
+                  offsetof(gen::Inputs, speed_command_mm_s) == 14 && offsetof(gen::Inputs, command_received) == 18,
+              "Inputs moved: update the PIL controller trace");
+static_assert(offsetof(gen::Outputs, tilt) == 8 && offsetof(gen::Outputs, tilt_setpoint) == 12 &&
+                  offsetof(gen::Outputs, motors_enabled) == 16 && sizeof(gen::Outputs) > 8,
+              "Outputs moved or returned in registers: update the PIL controller trace");
 
 gen::State g_state;
 gen::Gains g_gains = gen::default_gains();

@@ -8,6 +8,7 @@ add_library(upright_board
   src/uart_link.cpp
   src/msp_frames.cpp
   src/function_profiler.cpp
+  src/controller_tracer.cpp
   src/pil_board.cpp
   src/controller_harness.cpp)
 target_include_directories(upright_board PUBLIC include PRIVATE src)

@@ -35,12 +35,11 @@ T read_at(const std::vector<char>& file, std::size_t offset) {
   return value;
 }
 
-// SP lives at I/O 0x3D/0x3E, data addresses 0x5D/0x5E.
+}  // namespace
+
 std::uint16_t stack_pointer(const avr_t* avr) {
   return static_cast<std::uint16_t>(avr->data[0x5D] | (avr->data[0x5E] << 8));
 }
-
-}  // namespace
 
 namespace {
 

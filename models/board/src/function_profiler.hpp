@@ -21,6 +21,9 @@ struct ElfFunction {
   std::uint32_t size = 0;
 };
 
+// SP lives at I/O 0x3D/0x3E, data addresses 0x5D/0x5E.
+std::uint16_t stack_pointer(const avr_t* avr);
+
 // The FUNC symbols of an AVR ELF; throws std::runtime_error when unreadable.
 std::vector<ElfFunction> read_elf_functions(const std::string& elf_path);
 

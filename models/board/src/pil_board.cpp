@@ -20,6 +20,7 @@
 #include <simavr/sim_vcd_file.h>
 
 #include "avr_machine.hpp"
+#include "controller_tracer.hpp"
 #include "function_profiler.hpp"
 #include "virtual_parts.hpp"
 
@@ -61,6 +62,7 @@ class PilBoard::Impl {
   avr_irq_t* battery_irq_ = nullptr;
   std::unique_ptr<avr_vcd_t> vcd_;
   std::unique_ptr<board::FunctionProfiler> profiler_;
+  std::unique_ptr<board::ControllerTracer> tracer_;
 
   // The hand (PilOptions::hand): while held_, the plant waits at rest; once
   // let go, the plant's clock starts at plant_offset_s_ of AVR time and its
@@ -170,12 +172,19 @@ PilBoard::Impl::Impl(const RobotSpec& spec, const std::string& elf_path, const P
 
   queue_script();
   if (!options_.vcd_path.empty()) open_vcd();
-  if (!options_.profile_functions.empty()) {
+  if (!options_.profile_functions.empty())
     profiler_ = std::make_unique<board::FunctionProfiler>(elf_path, options_.profile_functions, record_.profiles);
+  if (!options_.trace_controller_namespace.empty())
+    tracer_ = std::make_unique<board::ControllerTracer>(elf_path, options_.trace_controller_namespace,
+                                                        record_.controller_trace, [this] { return now_s(); });
+  if (profiler_ || tracer_)
     machine_.set_instruction_hook(
-        [](const avr_t* avr, void* p) { static_cast<board::FunctionProfiler*>(p)->after_instruction(avr); },
-        profiler_.get());
-  }
+        [](const avr_t* avr, void* p) {
+          Impl& board = *static_cast<Impl*>(p);
+          if (board.profiler_) board.profiler_->after_instruction(avr);
+          if (board.tracer_) board.tracer_->after_instruction(avr);
+        },
+        this);
 }
 
 PilBoard::Impl::~Impl() {

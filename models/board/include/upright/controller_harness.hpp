@@ -31,6 +31,16 @@ struct HarnessOutputs {
   bool operator!=(const HarnessOutputs& o) const { return !(*this == o); }
 };
 
+// The generated controller's calls in a PIL run of the whole firmware
+// (PilOptions::trace_controller_namespace): from one reset, its gyro bias
+// and every step's inputs and outputs as the firmware passed and got them.
+struct TracedRun {
+  std::int32_t gyro_bias_q8 = 0;
+  std::vector<double> time_s;          // AVR time at each step's return
+  std::vector<HarnessInputs> inputs;
+  std::vector<HarnessOutputs> outputs;
+};
+
 class ControllerHarness {
  public:
   // Throws std::runtime_error when the ELF has no mailbox or cannot be loaded.

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "upright/board_pins.hpp"
+#include "upright/controller_harness.hpp"
 #include "upright/mpu6050.hpp"
 #include "upright/plant.hpp"
 #include "upright/spec.hpp"
@@ -132,6 +133,10 @@ struct PilOptions {
   // Firmware functions to time exactly (demangled names without arguments,
   // e.g. "seed_robot::step", "__vector_11"); see FunctionProfile.
   std::vector<std::string> profile_functions;
+  // The generated controller's namespace (e.g. "seed_robot"): record its
+  // calls as the firmware makes them (PilRun::controller_trace, the log that
+  // `upright replay` replays); empty: none.
+  std::string trace_controller_namespace;
 };
 
 // ---------------------------------------------------------------- the record
@@ -224,6 +229,7 @@ struct PilRun {
   std::vector<TwiTransaction> twi;
   PilCounters counters;
   std::vector<FunctionProfile> profiles;  // in the order of PilOptions::profile_functions
+  std::vector<TracedRun> controller_trace;  // PilOptions::trace_controller_namespace
   bool fallen = false;
   double fallen_at_s = 0;
   double released_at_s = 0;            // AVR time the hand let go (0: not held; negative: never let go)
