@@ -1,7 +1,7 @@
 // upright pil SPEC [--seconds T] [--initial-tilt-deg X] [--push-N-s J] [--push-at-s S]
 //                  [--drive SCRIPT] [--fault NAME] [--fault-at-s S] [--stand]
 //                  [--unheld] [--release-at-s S] [--csv FILE] [--vcd FILE] [--build-dir DIR]
-//                  [--pty] [--realtime]
+//                  [--pty] [--realtime] [--log FILE] [--plant TRUTH.yaml]
 //
 // The robot starts as a user starts it: held still by hand at the initial
 // tilt while the firmware boots and calibrates, let go once the firmware has
@@ -48,7 +48,7 @@ namespace upright::cli {
 namespace {
 
 struct PilCliOptions {
-  std::string spec_path, drive_path, fault, csv_path, vcd_path, log_path, build_dir, generated_dir;
+  std::string spec_path, plant_path, drive_path, fault, csv_path, vcd_path, log_path, build_dir, generated_dir;
   double seconds = std::numeric_limits<double>::quiet_NaN();  // unset: 5 s, with --pty until Ctrl-C
   double initial_tilt_deg = 0, push_N_s = 0, push_at_s = 2.5, fault_at_s = 2.0;
   double release_at_s = 1e9;
@@ -219,6 +219,11 @@ void run_pil_command(const PilCliOptions& options) {
   if (c.pty && !c.drive_path.empty())
     throw Exit{2, "upright pil: --drive and --pty both send frames on the one link: drive from the ground station"};
   if (std::fabs(c.initial_tilt_deg) >= 80) throw Exit{2, "upright pil: --initial-tilt-deg must be within +-80"};
+  // The robot the firmware meets: the spec's, or another body (--plant), as a
+  // real robot differs from its spec; the firmware and its config id are the spec's.
+  const RobotSpec plant = c.plant_path.empty() ? spec : load_spec(c.plant_path);
+  if (plant.actuator.type != spec.actuator.type)
+    throw Exit{2, fmt::format("upright pil: --plant {} has another actuator than {}", c.plant_path, c.spec_path)};
   std::cerr << fmt::format("upright pil {}: building the firmware\n", spec.name);
   const avr::FirmwareBuild build = avr::build_firmware(
       spec, firmware_folders(c.spec_path, spec.name, c.generated_dir, c.build_dir), UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION);
@@ -229,7 +234,7 @@ void run_pil_command(const PilCliOptions& options) {
                            std::isinf(c.seconds) ? std::string("until Ctrl-C") : fmt::format("for {:.1f} s", c.seconds),
                            c.stand ? "stand" : "floor");
   if (c.pty) std::signal(SIGINT, on_sigint);
-  PilBoard board(spec, build.elf, o);
+  PilBoard board(plant, build.elf, o);
   if (c.pty) std::cout << "pty: " << board.record().pty_path << std::endl;  // flushed: a ground station waits for it
   CsvLog csv(c.csv_path);
   // A --pty session may last hours: its samples go to the CSV as they come
@@ -288,6 +293,8 @@ void add_pil_command(CLI::App& app) {
                   "link_loss, line_noise");
   cmd->add_option("--fault-at-s", o->fault_at_s, "when the fault starts (default 2 s)");
   cmd->add_flag("--stand", o->stand, "body clamped on a stand, wheels free (bench test)");
+  cmd->add_option("--plant", o->plant_path,
+                  "run the firmware built from SPEC on the robot of this spec (the body a real robot is)");
   cmd->add_option("--csv", o->csv_path, "write one row per millisecond to this file");
   cmd->add_option("--vcd", o->vcd_path, "write a GTKWave trace of the pins to this file");
   cmd->add_option("--log", o->log_path,
