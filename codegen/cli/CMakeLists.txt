@@ -10,7 +10,8 @@ add_executable(upright
   cmd_verify.cpp
   cmd_pil.cpp
   cmd_blackbox.cpp
-  cmd_replay.cpp)
+  cmd_replay.cpp
+  cmd_campaign.cpp)
 target_compile_definitions(upright PRIVATE UPRIGHT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(upright PRIVATE upright_spec upright_cli11 fmt::fmt)
 set_target_properties(upright PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -25,3 +26,4 @@ target_link_libraries(upright PRIVATE upright_groundstation)
 target_sources(upright PRIVATE cmd_all.cpp)
 target_link_libraries(upright PRIVATE upright_faults upright_report_collect)
 target_compile_definitions(upright PRIVATE UPRIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(upright PRIVATE upright_campaign)

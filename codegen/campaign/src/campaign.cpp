@@ -1,0 +1,156 @@
+#include <fmt/format.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <ostream>
+
+#include "upright/campaign.hpp"
+#include "upright/file_io.hpp"
+
+extern char** environ;
+
+namespace upright::campaign {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Child {
+  int id = 0;
+  Clock::time_point started;
+};
+
+pid_t spawn_run(const CampaignOptions& o, int id) {
+  const std::vector<std::string> args = {o.upright_exe, "campaign", o.spec_path, "--seed", std::to_string(o.seed),
+                                         "--spread", fmt::format("{}", o.spread), "--imu-bias",
+                                         o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec", "--out", o.out_dir.string(),
+                                         "--run-id", std::to_string(id)};
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t quiet;
+  posix_spawn_file_actions_init(&quiet);
+  posix_spawn_file_actions_addopen(&quiet, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, o.upright_exe.c_str(), &quiet, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&quiet);
+  if (error != 0) throw std::runtime_error(fmt::format("campaign: cannot start {}: error {}", o.upright_exe, error));
+  return pid;
+}
+
+// A run whose process ended without its file: recorded as crashed, with how it ended.
+void record_crash(const CampaignOptions& o, int id, const std::string& how) {
+  RunResult r;
+  r.draw.id = id;
+  r.status = RunStatus::crashed;
+  r.failure = how;
+  write_result(o.out_dir, r);
+}
+
+std::string how_it_ended(int status) {
+  if (WIFSIGNALED(status)) return fmt::format("the run's process ended by signal {}", WTERMSIG(status));
+  return fmt::format("the run's process exited {} without a result", WEXITSTATUS(status));
+}
+
+void print_progress(const CampaignOptions& o, int done, int total, Clock::time_point started) {
+  if (!o.progress || total == 0) return;
+  const double elapsed = std::chrono::duration<double>(Clock::now() - started).count();
+  const double left = done > 0 ? elapsed / done * (total - done) : 0;
+  *o.progress << fmt::format("\r  campaign: {}/{} runs, {:.0f} s, about {:.0f} s left   ", done, total, elapsed, left)
+              << std::flush;
+}
+
+}  // namespace
+
+CampaignSummary run_campaign(const CampaignOptions& o) {
+  std::vector<int> todo;
+  for (int id = 0; id < o.runs; ++id) {
+    if (o.resume && read_result(o.out_dir, id)) continue;
+    std::filesystem::remove(result_path(o.out_dir, id));
+    todo.push_back(id);
+  }
+  std::filesystem::create_directories(o.out_dir / "runs");
+  std::map<pid_t, Child> running;
+  const Clock::time_point started = Clock::now();
+  std::size_t next = 0;
+  int done = 0;
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && static_cast<int>(running.size()) < std::max(1, o.jobs)) {
+      const int id = todo[next++];
+      running[spawn_run(o, id)] = {id, Clock::now()};
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, WNOHANG);
+    if (pid > 0) {
+      const Child child = running.at(pid);
+      running.erase(pid);
+      if (!read_result(o.out_dir, child.id)) record_crash(o, child.id, how_it_ended(status));
+      print_progress(o, ++done, static_cast<int>(todo.size()), started);
+      continue;
+    }
+    for (auto& [child_pid, child] : running)
+      if (std::chrono::duration<double>(Clock::now() - child.started).count() > o.run_timeout_s) {
+        kill(child_pid, SIGKILL);
+        waitpid(child_pid, &status, 0);
+        record_crash(o, child.id, fmt::format("timed out after {:.0f} s", o.run_timeout_s));
+        running.erase(child_pid);
+        print_progress(o, ++done, static_cast<int>(todo.size()), started);
+        break;
+      }
+    usleep(20000);
+  }
+  if (o.progress && !todo.empty()) *o.progress << '\n';
+  const CampaignSummary summary = summarise(o.out_dir, o.runs);
+  write_file_atomically((o.out_dir / "summary.json").string(), summary.json(o));
+  return summary;
+}
+
+CampaignSummary summarise(const std::filesystem::path& out_dir, int runs) {
+  CampaignSummary s;
+  std::vector<RunResult> all;
+  for (int id = 0; id < runs; ++id) {
+    const std::optional<RunResult> r = read_result(out_dir, id);
+    if (!r) continue;
+    all.push_back(*r);
+    ++s.runs;
+    s.cpu_s += r->cpu_s;
+    if (r->status == RunStatus::passed) ++s.passed;
+    else if (r->status == RunStatus::failed) ++s.failed;
+    else ++s.crashed;
+  }
+  s.pass_rate_95 = wilson_95(s.passed, s.runs);
+  s.runs_per_cpu_hour = s.cpu_s > 0 ? 3600.0 * s.runs / s.cpu_s : 0;
+  std::stable_sort(all.begin(), all.end(), [](const RunResult& a, const RunResult& b) {
+    if ((a.status != RunStatus::passed) != (b.status != RunStatus::passed)) return a.status != RunStatus::passed;
+    return a.settling_time_s > b.settling_time_s;
+  });
+  all.resize(std::min<std::size_t>(all.size(), 5));
+  s.worst = all;
+  return s;
+}
+
+std::string CampaignSummary::json(const CampaignOptions& o) const {
+  std::string worst_rows;
+  for (const RunResult& r : worst)
+    worst_rows += fmt::format(
+        "{}    {{\"id\": {}, \"status\": \"{}\", \"settling_time_s\": {}, \"replay\": \"upright campaign {} --seed {} "
+        "--spread {} --imu-bias {} --replay {} --out {}\"}}",
+        worst_rows.empty() ? "" : ",\n", r.draw.id,
+        r.status == RunStatus::passed ? "passed" : r.status == RunStatus::failed ? "failed" : "crashed",
+        r.settling_time_s, o.spec_path, o.seed, o.spread, o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec",
+        r.draw.id, o.out_dir.string());
+  return fmt::format("{{\n  \"runs\": {}, \"passed\": {}, \"failed\": {}, \"crashed\": {},\n"
+                     "  \"pass_rate\": {}, \"pass_rate_95\": [{}, {}],\n  \"cpu_s\": {}, \"runs_per_cpu_hour\": {},\n"
+                     "  \"seed\": {}, \"spread\": {}, \"imu_bias\": \"{}\",\n  \"worst\": [\n{}\n  ]\n}}\n",
+                     runs, passed, failed, crashed, runs ? static_cast<double>(passed) / runs : 0.0, pass_rate_95.low,
+                     pass_rate_95.high, cpu_s, runs_per_cpu_hour, o.seed, o.spread,
+                     o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec", worst_rows);
+}
+
+}  // namespace upright::campaign
