@@ -14,6 +14,8 @@ packages=(
   avrdude arduino-core-avr
   # the report test: headless Chromium renders report.html, libpng decodes the screenshot
   chromium fonts-liberation libpng-dev
+  # campaign engines: GNU parallel (shards on this machine or over ssh)
+  parallel
 )
 
 missing=()

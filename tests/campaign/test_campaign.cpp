@@ -134,6 +134,20 @@ TEST(Campaign, AKilledCampaignResumesToWhatAnUninterruptedOneGives) {
   for (int id = 0; id < runs; ++id) EXPECT_EQ(without_cpu_time(killed, id), without_cpu_time(whole, id)) << id;
 }
 
+TEST(Campaign, GnuParallelGivesTheLocalPoolsResults) {
+  const int runs = 6;
+  const fs::path local = scratch("local"), parallel = scratch("parallel");
+  const CampaignSummary a = run_campaign(options(local, runs, 2));
+  CampaignOptions o = options(parallel, runs, 2);
+  o.engine = CampaignEngine::parallel;
+  const CampaignSummary b = run_campaign(o);
+  EXPECT_EQ(b.runs, a.runs);
+  EXPECT_EQ(b.passed, a.passed);
+  EXPECT_EQ(b.crashed, 0u);
+  for (int id = 0; id < runs; ++id) EXPECT_EQ(without_cpu_time(parallel, id), without_cpu_time(local, id)) << id;
+  EXPECT_TRUE(fs::exists(parallel / "parallel.log"));
+}
+
 TEST(Campaign, ARunWhoseProcessDiesIsRecordedAsCrashed) {
   const fs::path out = scratch("crashed");
   CampaignOptions o = options(out, 3, 2);

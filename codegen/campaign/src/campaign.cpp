@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <map>
 #include <ostream>
 
@@ -26,21 +27,31 @@ struct Child {
   Clock::time_point started;
 };
 
-pid_t spawn_run(const CampaignOptions& o, int id) {
-  const std::vector<std::string> args = {o.upright_exe, "campaign", o.spec_path, "--seed", std::to_string(o.seed),
-                                         "--spread", fmt::format("{}", o.spread), "--imu-bias",
-                                         o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec", "--out", o.out_dir.string(),
-                                         "--run-id", std::to_string(id)};
+// The worker's command line for one run.
+std::vector<std::string> run_arguments(const CampaignOptions& o, int id) {
+  return {o.upright_exe, "campaign", o.spec_path, "--seed", std::to_string(o.seed),
+          "--spread", fmt::format("{}", o.spread), "--imu-bias",
+          o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec", "--out", o.out_dir.string(),
+          "--run-id", std::to_string(id)};
+}
+
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+pid_t spawn(const std::vector<std::string>& args, bool quiet) {
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
-  posix_spawn_file_actions_t quiet;
-  posix_spawn_file_actions_init(&quiet);
-  posix_spawn_file_actions_addopen(&quiet, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (quiet) posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   pid_t pid = -1;
-  const int error = posix_spawn(&pid, o.upright_exe.c_str(), &quiet, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&quiet);
-  if (error != 0) throw std::runtime_error(fmt::format("campaign: cannot start {}: error {}", o.upright_exe, error));
+  const int error = posix_spawnp(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) throw std::runtime_error(fmt::format("campaign: cannot start {}: {}", args[0], std::strerror(error)));
   return pid;
 }
 
@@ -66,16 +77,40 @@ void print_progress(const CampaignOptions& o, int done, int total, Clock::time_p
               << std::flush;
 }
 
-}  // namespace
-
-CampaignSummary run_campaign(const CampaignOptions& o) {
+// The runs to do: all, or with --resume those without a result.
+std::vector<int> runs_to_do(const CampaignOptions& o) {
   std::vector<int> todo;
   for (int id = 0; id < o.runs; ++id) {
     if (o.resume && read_result(o.out_dir, id)) continue;
     std::filesystem::remove(result_path(o.out_dir, id));
     todo.push_back(id);
   }
-  std::filesystem::create_directories(o.out_dir / "runs");
+  return todo;
+}
+
+// GNU parallel over a job list of one worker command a line (DIR/jobs.txt);
+// its own log (DIR/parallel.log) says how each ended.
+void run_on_gnu_parallel(const CampaignOptions& o, const std::vector<int>& todo) {
+  std::string jobs;
+  for (int id : todo) {
+    std::string line;
+    for (const std::string& a : run_arguments(o, id)) line += (line.empty() ? "" : " ") + shell_quoted(a);
+    jobs += line + "\n";
+  }
+  write_file_atomically((o.out_dir / "jobs.txt").string(), jobs);
+  std::vector<std::string> args = {"parallel", "--will-cite", "--jobs", std::to_string(std::max(1, o.jobs)), "--joblog",
+                                   (o.out_dir / "parallel.log").string(), "--timeout", fmt::format("{:.0f}", o.run_timeout_s),
+                                   "--arg-file", (o.out_dir / "jobs.txt").string()};
+  if (!o.ssh_login.empty()) args.insert(args.begin() + 1, {"--sshlogin", o.ssh_login});
+  if (o.progress) args.insert(args.begin() + 1, "--bar");
+  const pid_t pid = spawn(args, true);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  for (int id : todo)
+    if (!read_result(o.out_dir, id)) record_crash(o, id, "GNU parallel's job ended without a result (DIR/parallel.log)");
+}
+
+void run_on_local_pool(const CampaignOptions& o, const std::vector<int>& todo) {
   std::map<pid_t, Child> running;
   const Clock::time_point started = Clock::now();
   std::size_t next = 0;
@@ -83,7 +118,7 @@ CampaignSummary run_campaign(const CampaignOptions& o) {
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < std::max(1, o.jobs)) {
       const int id = todo[next++];
-      running[spawn_run(o, id)] = {id, Clock::now()};
+      running[spawn(run_arguments(o, id), true)] = {id, Clock::now()};
     }
     int status = 0;
     const pid_t pid = waitpid(-1, &status, WNOHANG);
@@ -106,6 +141,15 @@ CampaignSummary run_campaign(const CampaignOptions& o) {
     usleep(20000);
   }
   if (o.progress && !todo.empty()) *o.progress << '\n';
+}
+
+}  // namespace
+
+CampaignSummary run_campaign(const CampaignOptions& o) {
+  const std::vector<int> todo = runs_to_do(o);
+  std::filesystem::create_directories(o.out_dir / "runs");
+  if (o.engine == CampaignEngine::parallel) run_on_gnu_parallel(o, todo);
+  else run_on_local_pool(o, todo);
   const CampaignSummary summary = summarise(o.out_dir, o.runs);
   write_file_atomically((o.out_dir / "summary.json").string(), summary.json(o));
   return summary;

@@ -70,7 +70,14 @@ struct Interval {
 };
 Interval wilson_95(std::size_t passed, std::size_t runs);
 
+// Who runs the runs: a pool of processes on this machine, or GNU parallel
+// (which an --sshlogin spreads over machines). Both run the same worker per
+// run and give the same files.
+enum class CampaignEngine { local, parallel };
+
 struct CampaignOptions {
+  CampaignEngine engine = CampaignEngine::local;
+  std::string ssh_login;        // parallel's --sshlogin (empty: this machine)
   int runs = 100;
   int jobs = 1;                 // processes at once
   std::uint64_t seed = 1;
@@ -93,9 +100,11 @@ struct CampaignSummary {
   std::string json(const CampaignOptions& options) const;
 };
 
-// Runs the campaign's missing runs on a pool of `jobs` processes, each
-// `upright_exe campaign SPEC --seed S --spread X --out DIR --run-id ID`,
-// then merges every run's file into the summary (out_dir/summary.json).
+// Runs the campaign's missing runs, `jobs` at once, each one process of
+// `upright_exe campaign SPEC --seed S --spread X --imu-bias B --out DIR
+// --run-id ID` (the engine's), then merges every run's file into the
+// summary (out_dir/summary.json); a run without its file is recorded as
+// crashed.
 CampaignSummary run_campaign(const CampaignOptions& options);
 CampaignSummary summarise(const std::filesystem::path& out_dir, int runs);
 
