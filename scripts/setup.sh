@@ -14,8 +14,9 @@ packages=(
   avrdude arduino-core-avr
   # the report test: headless Chromium renders report.html, libpng decodes the screenshot
   chromium fonts-liberation libpng-dev
-  # campaign engines: GNU parallel (shards on this machine or over ssh)
-  parallel
+  # campaign engines: GNU parallel (shards on this machine or over ssh), and
+  # Slurm with munge (the engine's test starts a single-node cluster of its own)
+  parallel slurm-wlm munge
 )
 
 missing=()

@@ -1,5 +1,5 @@
 // upright campaign SPEC --runs N [--jobs J] [--seed S] [--spread X] [--out DIR] [--resume]
-//                       [--engine local|parallel [--sshlogin LOGINS]] [--imu-bias datasheet|spec]
+//                       [--engine local|parallel|slurm] [--sshlogin LOGINS] [--imu-bias datasheet|spec]
 // upright campaign SPEC --replay ID [--seed S] [--spread X] [--out DIR]
 //
 // A robustness campaign of the committed design on N robots drawn around the
@@ -80,7 +80,9 @@ void run_campaign_command(const CampaignCliOptions& c) {
   o.seed = c.seed;
   o.spread = c.spread;
   o.biases = bias_draw(c);
-  o.engine = c.engine == "parallel" ? campaign::CampaignEngine::parallel : campaign::CampaignEngine::local;
+  o.engine = c.engine == "parallel" ? campaign::CampaignEngine::parallel
+             : c.engine == "slurm"  ? campaign::CampaignEngine::slurm
+                                    : campaign::CampaignEngine::local;
   o.ssh_login = c.ssh_login;
   o.out_dir = fs::absolute(out);
   o.upright_exe = this_executable();
@@ -110,8 +112,9 @@ void add_campaign_command(CLI::App& app) {
       ->check(CLI::IsMember({"datasheet", "spec"}));
   cmd->add_option("--out", o->out_dir, "the results' folder (default campaign/<robot>)");
   cmd->add_flag("--resume", o->resume, "keep the runs already in the folder");
-  cmd->add_option("--engine", o->engine, "local (default: processes on this machine) or parallel (GNU parallel)")
-      ->check(CLI::IsMember({"local", "parallel"}));
+  cmd->add_option("--engine", o->engine,
+                  "local (default: processes on this machine), parallel (GNU parallel) or slurm (a job array; SLURM_CONF)")
+      ->check(CLI::IsMember({"local", "parallel", "slurm"}));
   cmd->add_option("--sshlogin", o->ssh_login, "with --engine parallel: GNU parallel's --sshlogin, to spread over machines");
   cmd->add_option("--replay", o->replay_id, "rerun one run alone and write its trajectory")->check(CLI::NonNegativeNumber);
   cmd->add_option("--run-id", o->run_id, "run one run and write its result (the pool's worker)")

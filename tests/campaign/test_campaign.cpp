@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <thread>
 
@@ -146,6 +147,65 @@ TEST(Campaign, GnuParallelGivesTheLocalPoolsResults) {
   EXPECT_EQ(b.crashed, 0u);
   for (int id = 0; id < runs; ++id) EXPECT_EQ(without_cpu_time(parallel, id), without_cpu_time(local, id)) << id;
   EXPECT_TRUE(fs::exists(parallel / "parallel.log"));
+}
+
+// A single-node Slurm of the test's own (REFERENCES.md's configuration):
+// munged, slurmctld and slurmd as root, stopped at the end.
+class SlurmCluster {
+ public:
+  SlurmCluster() : dir_(scratch("slurm")) {
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    std::string name = host;
+    name = name.substr(0, name.find('.'));
+    fs::create_directories(dir_ / "state");
+    fs::create_directories(dir_ / "spool");
+    const std::string conf =
+        "ClusterName=upright\nSlurmctldHost=" + name + "\nSlurmUser=root\nSlurmdUser=root\nAuthType=auth/munge\n" +
+        "StateSaveLocation=" + (dir_ / "state").string() + "\nSlurmdSpoolDir=" + (dir_ / "spool").string() + "\n" +
+        "SlurmctldPidFile=" + (dir_ / "slurmctld.pid").string() + "\nSlurmdPidFile=" + (dir_ / "slurmd.pid").string() +
+        "\nProctrackType=proctrack/linuxproc\nTaskPlugin=task/none\nJobAcctGatherType=jobacct_gather/none\n" +
+        "SelectType=select/cons_tres\nSelectTypeParameters=CR_CPU\nReturnToService=2\nMpiDefault=none\n" +
+        "NodeName=" + name + " CPUs=" + std::to_string(std::thread::hardware_concurrency()) + " State=UNKNOWN\n" +
+        "PartitionName=debug Nodes=" + name + " Default=YES MaxTime=INFINITE State=UP\n";
+    write_file_atomically((dir_ / "slurm.conf").string(), conf);
+    setenv("SLURM_CONF", (dir_ / "slurm.conf").string().c_str(), 1);
+    if (std::system("pgrep -x munged > /dev/null") != 0) {
+      started_munge_ = true;
+      std::system("mkdir -p /run/munge && chown munge:munge /run/munge && su -s /bin/sh munge -c /usr/sbin/munged");
+    }
+    const std::string conf_arg = " -f " + (dir_ / "slurm.conf").string();
+    std::system(("slurmctld" + conf_arg + " && slurmd" + conf_arg).c_str());
+    for (int i = 0; i < 100 && !idle(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ~SlurmCluster() {
+    for (const char* pid_file : {"slurmd.pid", "slurmctld.pid"})
+      std::system(("kill $(cat " + (dir_ / pid_file).string() + ") 2> /dev/null").c_str());
+    if (started_munge_) std::system("pkill -x munged");
+    unsetenv("SLURM_CONF");
+  }
+  bool idle() const { return std::system("sinfo -h -o %t 2> /dev/null | grep -q idle") == 0; }
+
+ private:
+  fs::path dir_;
+  bool started_munge_ = false;
+};
+
+TEST(Campaign, ASlurmJobArrayGivesTheLocalPoolsResults) {
+  if (geteuid() != 0) GTEST_SKIP() << "a single-node Slurm runs as root";
+  const SlurmCluster cluster;
+  ASSERT_TRUE(cluster.idle()) << "the test's Slurm node did not come up";
+  const int runs = 5;
+  const fs::path local = scratch("slurm-local"), slurm = scratch("slurm-array");
+  const CampaignSummary a = run_campaign(options(local, runs, 2));
+  CampaignOptions o = options(slurm, runs, 3);
+  o.engine = CampaignEngine::slurm;
+  const CampaignSummary b = run_campaign(o);
+  EXPECT_EQ(b.runs, a.runs);
+  EXPECT_EQ(b.passed, a.passed);
+  EXPECT_EQ(b.crashed, 0u);
+  for (int id = 0; id < runs; ++id) EXPECT_EQ(without_cpu_time(slurm, id), without_cpu_time(local, id)) << id;
+  EXPECT_TRUE(fs::exists(slurm / "campaign.sbatch"));
 }
 
 TEST(Campaign, ARunWhoseProcessDiesIsRecordedAsCrashed) {

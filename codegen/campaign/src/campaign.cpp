@@ -88,26 +88,62 @@ std::vector<int> runs_to_do(const CampaignOptions& o) {
   return todo;
 }
 
-// GNU parallel over a job list of one worker command a line (DIR/jobs.txt);
-// its own log (DIR/parallel.log) says how each ended.
-void run_on_gnu_parallel(const CampaignOptions& o, const std::vector<int>& todo) {
+// One worker command a line, shell-quoted (DIR/jobs.txt).
+std::filesystem::path write_job_list(const CampaignOptions& o, const std::vector<int>& todo) {
   std::string jobs;
   for (int id : todo) {
     std::string line;
     for (const std::string& a : run_arguments(o, id)) line += (line.empty() ? "" : " ") + shell_quoted(a);
     jobs += line + "\n";
   }
-  write_file_atomically((o.out_dir / "jobs.txt").string(), jobs);
+  const std::filesystem::path path = o.out_dir / "jobs.txt";
+  write_file_atomically(path.string(), jobs);
+  return path;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return status;
+}
+
+void record_missing_as_crashed(const CampaignOptions& o, const std::vector<int>& todo, const std::string& how) {
+  for (int id : todo)
+    if (!read_result(o.out_dir, id)) record_crash(o, id, how);
+}
+
+// A Slurm job array of min(jobs, runs) tasks; task i runs the job list's
+// lines i, i + tasks, ... one after the other. sbatch --wait returns when
+// the array has ended; its tasks' output is DIR/slurm-<job>_<task>.out.
+void run_on_slurm(const CampaignOptions& o, const std::vector<int>& todo) {
+  if (todo.empty()) return;
+  const std::filesystem::path jobs = write_job_list(o, todo);
+  const int tasks = std::max(1, std::min(o.jobs, static_cast<int>(todo.size())));
+  const std::string script = fmt::format(
+      "#!/bin/bash\n#SBATCH --job-name=upright-campaign\n#SBATCH --array=0-{}\n#SBATCH --cpus-per-task=1\n"
+      "#SBATCH --output={}/slurm-%A_%a.out\n"
+      "awk -v tasks={} -v task=\"$SLURM_ARRAY_TASK_ID\" '(NR - 1) % tasks == task' {} | bash\n",
+      tasks - 1, o.out_dir.string(), tasks, shell_quoted(jobs.string()));
+  const std::filesystem::path path = o.out_dir / "campaign.sbatch";
+  write_file_atomically(path.string(), script);
+  const int status = wait_for(spawn({"sbatch", "--wait", "--quiet", path.string()}, true));
+  record_missing_as_crashed(o, todo,
+                            fmt::format("the Slurm task ended without a result (sbatch exit status {}; "
+                                        "DIR/slurm-*.out)", WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+}
+
+// GNU parallel over the job list; its own log (DIR/parallel.log) says how
+// each ended.
+void run_on_gnu_parallel(const CampaignOptions& o, const std::vector<int>& todo) {
+  if (todo.empty()) return;
+  write_job_list(o, todo);
   std::vector<std::string> args = {"parallel", "--will-cite", "--jobs", std::to_string(std::max(1, o.jobs)), "--joblog",
                                    (o.out_dir / "parallel.log").string(), "--timeout", fmt::format("{:.0f}", o.run_timeout_s),
                                    "--arg-file", (o.out_dir / "jobs.txt").string()};
   if (!o.ssh_login.empty()) args.insert(args.begin() + 1, {"--sshlogin", o.ssh_login});
   if (o.progress) args.insert(args.begin() + 1, "--bar");
-  const pid_t pid = spawn(args, true);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  for (int id : todo)
-    if (!read_result(o.out_dir, id)) record_crash(o, id, "GNU parallel's job ended without a result (DIR/parallel.log)");
+  wait_for(spawn(args, true));
+  record_missing_as_crashed(o, todo, "GNU parallel's job ended without a result (DIR/parallel.log)");
 }
 
 void run_on_local_pool(const CampaignOptions& o, const std::vector<int>& todo) {
@@ -148,8 +184,11 @@ void run_on_local_pool(const CampaignOptions& o, const std::vector<int>& todo) {
 CampaignSummary run_campaign(const CampaignOptions& o) {
   const std::vector<int> todo = runs_to_do(o);
   std::filesystem::create_directories(o.out_dir / "runs");
-  if (o.engine == CampaignEngine::parallel) run_on_gnu_parallel(o, todo);
-  else run_on_local_pool(o, todo);
+  switch (o.engine) {
+    case CampaignEngine::local: run_on_local_pool(o, todo); break;
+    case CampaignEngine::parallel: run_on_gnu_parallel(o, todo); break;
+    case CampaignEngine::slurm: run_on_slurm(o, todo); break;
+  }
   const CampaignSummary summary = summarise(o.out_dir, o.runs);
   write_file_atomically((o.out_dir / "summary.json").string(), summary.json(o));
   return summary;

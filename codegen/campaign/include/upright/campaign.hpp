@@ -70,10 +70,11 @@ struct Interval {
 };
 Interval wilson_95(std::size_t passed, std::size_t runs);
 
-// Who runs the runs: a pool of processes on this machine, or GNU parallel
-// (which an --sshlogin spreads over machines). Both run the same worker per
-// run and give the same files.
-enum class CampaignEngine { local, parallel };
+// Who runs the runs: a pool of processes on this machine, GNU parallel
+// (which an --sshlogin spreads over machines), or a Slurm job array (one
+// task a shard, submitted with sbatch, waited for). All run the same worker
+// per run and give the same files.
+enum class CampaignEngine { local, parallel, slurm };
 
 struct CampaignOptions {
   CampaignEngine engine = CampaignEngine::local;
