@@ -3,4 +3,4 @@
 # over a pool of processes on this machine.
 add_library(upright_campaign src/campaign_run.cpp src/campaign.cpp)
 target_include_directories(upright_campaign PUBLIC include)
-target_link_libraries(upright_campaign PUBLIC upright_spec upright_controller upright_verify PRIVATE fmt::fmt)
+target_link_libraries(upright_campaign PUBLIC upright_spec upright_controller upright_verify PRIVATE upright_board upright_faults fmt::fmt)

@@ -24,6 +24,7 @@
 #include "upright/campaign.hpp"
 #include "upright/design_file.hpp"
 #include "upright/file_io.hpp"
+#include "upright/firmware_build.hpp"
 #include "upright/physical_constants.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/tune_outputs.hpp"
@@ -39,7 +40,7 @@ struct CampaignCliOptions {
   int runs = 100, jobs = 0, run_id = -1, replay_id = -1;
   std::uint64_t seed = 1;
   double spread = 1.0;
-  std::string imu_bias = "datasheet", engine = "local", ssh_login;
+  std::string imu_bias = "datasheet", engine = "local", ssh_login, level = "mil", elf, build_dir;
   bool resume = false;
 };
 
@@ -59,6 +60,13 @@ void run_campaign_command(const CampaignCliOptions& c) {
   const fs::path design_path = project_paths(c.spec_path).generated_dir(spec.name) / kDesignFileName;
   const ControllerDesign design = make_controller_design(spec, read_design_file(design_path.string()).gains);
   const fs::path out = c.out_dir.empty() ? fs::path("campaign") / spec.name : fs::path(c.out_dir);
+  const bool pil = c.level == "pil";
+  if (pil && c.replay_id >= 0)
+    throw Exit{2, "upright campaign: --replay reruns a MIL run; for a PIL run use its draw with `upright pil --plant`"};
+  if (c.run_id >= 0 && pil) {  // a PIL worker: the parent built the firmware
+    campaign::write_result(out, campaign::run_one_on_pil(spec, c.elf, campaign::draw_run(spec, c.seed, c.run_id, c.spread, bias_draw(c))));
+    return;
+  }
   if (c.run_id >= 0 || c.replay_id >= 0) {
     const int id = c.run_id >= 0 ? c.run_id : c.replay_id;
     verify::MilRun trace;
@@ -80,6 +88,13 @@ void run_campaign_command(const CampaignCliOptions& c) {
   o.seed = c.seed;
   o.spread = c.spread;
   o.biases = bias_draw(c);
+  if (pil) {
+    o.level = campaign::CampaignLevel::pil;
+    o.firmware_elf = fs::absolute(avr::build_firmware(spec, firmware_folders(c.spec_path, spec.name, "", c.build_dir),
+                                                      UPRIGHT_TEMPLATES_DIR, UPRIGHT_VERSION)
+                                      .elf)
+                         .string();
+  }
   o.engine = c.engine == "parallel" ? campaign::CampaignEngine::parallel
              : c.engine == "slurm"  ? campaign::CampaignEngine::slurm
                                     : campaign::CampaignEngine::local;
@@ -110,6 +125,10 @@ void add_campaign_command(CLI::App& app) {
   cmd->add_option("--imu-bias", o->imu_bias,
                   "datasheet (default: the MPU6050's zero-offset tolerances) or spec (the spec's own biases)")
       ->check(CLI::IsMember({"datasheet", "spec"}));
+  cmd->add_option("--level", o->level, "mil (default: the reference controller) or pil (the firmware on the simulated chip)")
+      ->check(CLI::IsMember({"mil", "pil"}));
+  cmd->add_option("--elf", o->elf, "a PIL worker's firmware")->group("");
+  add_firmware_build_dir_option(*cmd, o->build_dir);
   cmd->add_option("--out", o->out_dir, "the results' folder (default campaign/<robot>)");
   cmd->add_flag("--resume", o->resume, "keep the runs already in the folder");
   cmd->add_option("--engine", o->engine,

@@ -208,6 +208,26 @@ TEST(Campaign, ASlurmJobArrayGivesTheLocalPoolsResults) {
   EXPECT_TRUE(fs::exists(slurm / "campaign.sbatch"));
 }
 
+// PIL: the seed's firmware on the drawn robots, held at the tilt until it
+// arms; the same draws as MIL, judged on arming, no fall and the settling band.
+TEST(Campaign, PilRunsTheFirmwareOnTheDrawnRobots) {
+  const fs::path out = scratch("pil");
+  CampaignOptions o = options(out, 4, 2);
+  o.level = CampaignLevel::pil;
+  o.biases = ImuBiasDraw::spec;
+  o.firmware_elf = UPRIGHT_SEED_FIRMWARE;
+  const CampaignSummary s = run_campaign(o);
+  EXPECT_EQ(s.runs, 4u);
+  EXPECT_EQ(s.crashed, 0u);
+  EXPECT_GE(s.passed, 3u);  // the robustness ranges with the spec's biases
+  for (int id = 0; id < 4; ++id) {
+    const std::optional<RunResult> r = read_result(out, id);
+    ASSERT_TRUE(r.has_value());
+    EXPECT_EQ(r->draw.sensor_seed, draw_run(seed(), o.seed, id, 1.0, ImuBiasDraw::spec).sensor_seed);
+    EXPECT_GT(r->cpu_s, 0.1) << "a PIL run simulates seconds of the chip";
+  }
+}
+
 TEST(Campaign, ARunWhoseProcessDiesIsRecordedAsCrashed) {
   const fs::path out = scratch("crashed");
   CampaignOptions o = options(out, 3, 2);

@@ -29,10 +29,12 @@ struct Child {
 
 // The worker's command line for one run.
 std::vector<std::string> run_arguments(const CampaignOptions& o, int id) {
-  return {o.upright_exe, "campaign", o.spec_path, "--seed", std::to_string(o.seed),
-          "--spread", fmt::format("{}", o.spread), "--imu-bias",
-          o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec", "--out", o.out_dir.string(),
-          "--run-id", std::to_string(id)};
+  std::vector<std::string> args = {o.upright_exe, "campaign", o.spec_path, "--seed", std::to_string(o.seed),
+                                   "--spread", fmt::format("{}", o.spread), "--imu-bias",
+                                   o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec", "--out", o.out_dir.string(),
+                                   "--run-id", std::to_string(id)};
+  if (o.level == CampaignLevel::pil) args.insert(args.end(), {"--level", "pil", "--elf", o.firmware_elf});
+  return args;
 }
 
 std::string shell_quoted(const std::string& s) {
@@ -223,17 +225,18 @@ std::string CampaignSummary::json(const CampaignOptions& o) const {
   for (const RunResult& r : worst)
     worst_rows += fmt::format(
         "{}    {{\"id\": {}, \"status\": \"{}\", \"settling_time_s\": {}, \"replay\": \"upright campaign {} --seed {} "
-        "--spread {} --imu-bias {} --replay {} --out {}\"}}",
+        "--spread {} --imu-bias {} --level {} --replay {} --out {}\"}}",
         worst_rows.empty() ? "" : ",\n", r.draw.id,
         r.status == RunStatus::passed ? "passed" : r.status == RunStatus::failed ? "failed" : "crashed",
         r.settling_time_s, o.spec_path, o.seed, o.spread, o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec",
-        r.draw.id, o.out_dir.string());
+        o.level == CampaignLevel::pil ? "pil" : "mil", r.draw.id, o.out_dir.string());
   return fmt::format("{{\n  \"runs\": {}, \"passed\": {}, \"failed\": {}, \"crashed\": {},\n"
                      "  \"pass_rate\": {}, \"pass_rate_95\": [{}, {}],\n  \"cpu_s\": {}, \"runs_per_cpu_hour\": {},\n"
-                     "  \"seed\": {}, \"spread\": {}, \"imu_bias\": \"{}\",\n  \"worst\": [\n{}\n  ]\n}}\n",
+                     "  \"seed\": {}, \"spread\": {}, \"imu_bias\": \"{}\", \"level\": \"{}\",\n  \"worst\": [\n{}\n  ]\n}}\n",
                      runs, passed, failed, crashed, runs ? static_cast<double>(passed) / runs : 0.0, pass_rate_95.low,
                      pass_rate_95.high, cpu_s, runs_per_cpu_hour, o.seed, o.spread,
-                     o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec", worst_rows);
+                     o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec",
+                     o.level == CampaignLevel::pil ? "pil" : "mil", worst_rows);
 }
 
 }  // namespace upright::campaign

@@ -8,6 +8,8 @@
 #include "upright/campaign.hpp"
 #include "upright/file_io.hpp"
 #include "upright/physical_constants.hpp"
+#include "upright/pil_board.hpp"
+#include "upright/pil_outcome.hpp"
 #include "upright/verify.hpp"
 
 namespace upright::campaign {
@@ -122,6 +124,50 @@ RunResult run_one(const RobotSpec& spec, const ControllerDesign& design, const R
     }
   r.cpu_s = process_cpu_s() - started;
   if (trace) *trace = run;
+  return r;
+}
+
+RunResult run_one_on_pil(const RobotSpec& spec, const std::string& firmware_elf, const RunDraw& draw) {
+  const double started = process_cpu_s();
+  // Held at the tilt until the firmware arms (about 1.6 s), then on its own;
+  // a push comes in the second second after that.
+  constexpr double kArmedBy_s = 2.2;
+  PilOptions o;
+  o.initial_tilt_rad = draw.initial_tilt_rad;
+  o.hand.hold = true;
+  o.sensor_seed = draw.sensor_seed;
+  o.push_N_s = draw.push_N_s;
+  o.push_at_s = draw.push_N_s != 0 ? kArmedBy_s + draw.push_at_s : 0;
+  o.seconds = kArmedBy_s + draw.push_at_s + spec.requirements.settling_time_s + 1.0;
+  o.stop_when_fallen = true;
+  for (double t = 0.05; t < o.seconds; t += 0.1) o.uart.push_back({t, msp_request(101)});  // STATUS, as EZ-GUI polls it
+  const PilRun run = run_pil(drawn_plant(spec, draw), firmware_elf, o);
+  const faults::PilOutcome outcome = faults::pil_outcome(run, spec);
+  // Settled: |tilt| within the band from the settling time after the trial's
+  // event on (the release for a tilt, the push for a push) to the run's end.
+  const double event_s = draw.push_N_s != 0 ? o.push_at_s : outcome.free_from_s;
+  const double settled_from_s = event_s + spec.requirements.settling_time_s;
+  RunResult r;
+  r.draw = draw;
+  double late_tilt = 0, last_outside = event_s;
+  for (const PilSample& s : run.trajectory) {
+    if (outcome.free_from_s < 0 || s.avr_time_s < event_s) continue;
+    const double tilt = std::fabs(s.tilt_rad);
+    r.peak_tilt_rad = std::max(r.peak_tilt_rad, tilt);
+    if (tilt > spec.requirements.settling_band_rad) last_outside = s.avr_time_s;
+    if (s.avr_time_s >= settled_from_s) late_tilt = std::max(late_tilt, tilt);
+  }
+  r.settling_time_s = last_outside - event_s;
+  const bool armed = outcome.armed_at_s > 0;
+  const bool settled = late_tilt <= spec.requirements.settling_band_rad;
+  r.status = armed && !run.fallen && settled ? RunStatus::passed : RunStatus::failed;
+  if (!armed) r.failure = fmt::format("never armed (fault {})", outcome.last_status.fault);
+  else if (run.fallen) r.failure = fmt::format("fell at {:.2f} s", run.fallen_at_s);
+  else if (!settled)
+    r.failure = fmt::format("settling: |tilt| up to {:.2f} deg from {:.1f} s after the {} (band {:.2f})",
+                            degrees_from_radians(late_tilt), spec.requirements.settling_time_s,
+                            draw.push_N_s != 0 ? "push" : "release", degrees_from_radians(spec.requirements.settling_band_rad));
+  r.cpu_s = process_cpu_s() - started;
   return r;
 }
 

@@ -22,7 +22,10 @@
 
 namespace upright::campaign {
 
-enum class CampaignLevel { mil };
+// MIL: the nonlinear plant with the reference controller; PIL: the
+// firmware built from the spec on the simulated chip, wired to the drawn
+// robot, held at the tilt until it arms (the user's start).
+enum class CampaignLevel { mil, pil };
 
 // Where the IMU's biases are drawn from: the MPU6050 datasheet's zero-offset
 // tolerances (an uncalibrated part), or the spec's own biases (the robot as
@@ -55,9 +58,11 @@ struct RunResult {
   double cpu_s = 0;
 };
 
-// One run of the design (the spec's controller) on its drawn robot.
+// One run of the design (the spec's controller) on its drawn robot, in MIL.
 RunResult run_one(const RobotSpec& spec, const ControllerDesign& design, const RunDraw& draw, CampaignLevel level,
                   verify::MilRun* trace = nullptr);
+// The same trial with the firmware ELF (built from the spec) in PIL.
+RunResult run_one_on_pil(const RobotSpec& spec, const std::string& firmware_elf, const RunDraw& draw);
 
 // out_dir/runs/<id>.json, one line of JSON; read back as written.
 std::filesystem::path result_path(const std::filesystem::path& out_dir, int id);
@@ -84,6 +89,8 @@ struct CampaignOptions {
   std::uint64_t seed = 1;
   double spread = 1.0;
   ImuBiasDraw biases = ImuBiasDraw::datasheet;
+  CampaignLevel level = CampaignLevel::mil;
+  std::string firmware_elf;     // PIL: built once, by the caller, from the spec
   std::filesystem::path out_dir;
   std::string upright_exe;      // the binary that runs one run (`upright campaign --run-id`)
   std::string spec_path;
