@@ -11,7 +11,8 @@ add_executable(upright
   cmd_pil.cpp
   cmd_blackbox.cpp
   cmd_replay.cpp
-  cmd_campaign.cpp)
+  cmd_campaign.cpp
+  cmd_monitor.cpp)
 target_compile_definitions(upright PRIVATE UPRIGHT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(upright PRIVATE upright_spec upright_cli11 fmt::fmt)
 set_target_properties(upright PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -65,5 +65,6 @@ void add_all_command(CLI::App& app);
 void add_blackbox_command(CLI::App& app);
 void add_replay_command(CLI::App& app);
 void add_campaign_command(CLI::App& app);
+void add_monitor_command(CLI::App& app);
 
 }  // namespace upright::cli

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   upright::cli::add_blackbox_command(app);
   upright::cli::add_replay_command(app);
   upright::cli::add_campaign_command(app);
+  upright::cli::add_monitor_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

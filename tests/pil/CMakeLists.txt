@@ -13,7 +13,7 @@ add_custom_target(upright_pil_seed_firmware
 add_dependencies(upright_pil_seed_firmware upright)
 set_property(GLOBAL PROPERTY upright_pil_seed_elf ${_seed_elf})
 
-foreach(_suite firmware faults held_start drive equivalence live_tuning blackbox ground_station replay plant)
+foreach(_suite firmware faults held_start drive equivalence live_tuning blackbox ground_station replay plant monitor)
   add_executable(upright_pil_${_suite}_tests test_pil_${_suite}.cpp)
   add_dependencies(upright_pil_${_suite}_tests upright_pil_seed_firmware)
   target_link_libraries(upright_pil_${_suite}_tests PRIVATE upright_board upright_faults upright_spec GTest::gtest_main)
@@ -52,6 +52,10 @@ target_compile_definitions(upright_pil_ground_station_tests PRIVATE
   UPRIGHT_TOOL_VERSION="${PROJECT_VERSION}"
   UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/ground-station")
 gtest_discover_tests(upright_pil_ground_station_tests PROPERTIES LABELS "pil" TIMEOUT 120)
+# `upright monitor`'s library on the pty of a board paced at real time (about 6 s of wall time).
+target_link_libraries(upright_pil_monitor_tests PRIVATE upright_groundstation)
+target_compile_definitions(upright_pil_monitor_tests PRIVATE UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/monitor")
+gtest_discover_tests(upright_pil_monitor_tests PROPERTIES LABELS "pil" TIMEOUT 60)
 gtest_discover_tests(upright_pil_faults_tests PROPERTIES LABELS "fault" TIMEOUT 120)
 # The blackbox after two fault cases and a power cycle, downloaded in-process
 # and through a pty by `upright blackbox` (labels pil and fault).

@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
-#include "svg_plot.hpp"
+#include "upright/svg_plot.hpp"
 #include "upright/report.hpp"
 
 namespace upright::report {

@@ -1,4 +1,4 @@
-#include "svg_plot.hpp"
+#include "upright/svg_plot.hpp"
 
 #include <fmt/format.h>
 

@@ -1,0 +1,213 @@
+// `upright monitor` (issue 17, item 2) against the seed robot's firmware on
+// the PIL board: the board runs in-process on a thread of its own, paced at
+// real time, with its UART on a pseudo-terminal and a scripted drive
+// (PilOptions::drive: forward, then a turn, a battery sag); the monitor, the
+// library call behind the command, polls it through the pty for 5 s and
+// writes its CSV log and HTML page. The log is checked against the board's
+// own record: the replies it sent (their AVR times place each logged row on
+// the plant's trajectory) and the plant itself.
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "pil_test_support.hpp"
+#include "upright/design_file.hpp"
+#include "upright/monitor.hpp"
+#include "upright/physical_constants.hpp"
+
+namespace upright::test {
+namespace {
+
+constexpr std::uint8_t kMspStatus = 101, kMspAttitude = 108, kMspAnalog = 110;
+constexpr double kMonitorSeconds = 5;
+constexpr double kFirmwareUp_s = 0.3;          // past the MPU6050's reset and the first steps
+constexpr double kStartBattery_V = 11.8, kSaggedBattery_V = 11.0, kSagAt_s = 3.5;
+constexpr double kHeldTilt_rad = 0.05;       // inside the seed's 5 deg re-arm angle
+constexpr double kTelemetryStep_rad = 0.1 * radians_per_degree;  // ATTITUDE's 0.1 deg
+
+// The board on its thread, running until told to stop; AVR time published for the test's thread.
+struct BoardThread {
+  PilBoard board;
+  std::atomic<bool> stop{false};
+  std::atomic<double> avr_time_s{0};
+  std::thread worker;
+  explicit BoardThread(const PilOptions& o) : board(seed_spec(), seed_firmware(), o) {
+    worker = std::thread([this] {
+      while (!stop && board.run_until(board.time_s() + 0.005)) avr_time_s = board.time_s();
+    });
+  }
+  ~BoardThread() {
+    stop = true;
+    if (worker.joinable()) worker.join();
+  }
+};
+
+PilOptions scripted_drive() {
+  PilOptions o;
+  o.pty = true;
+  o.pacing = Pacing::wall_clock;
+  o.seconds = 1e9;  // until the test stops it
+  o.initial_tilt_rad = kHeldTilt_rad;
+  o.hand.hold = true;  // let go once armed
+  o.stop_when_fallen = false;
+  o.battery_V = kStartBattery_V;
+  o.battery.push_back({kSagAt_s, kSaggedBattery_V});
+  for (double t = 1.5; t < 6.0; t += 0.1) {  // EZ-GUI's 10 Hz SET_RAW_RC: forward, then forward and turning
+    RcFrame f;
+    f.at_s = t;
+    f.channels[1] = 1600;
+    if (t >= 3.5) f.channels[0] = 1400;
+    o.drive.push_back(f);
+  }
+  return o;
+}
+
+// The plant's sample nearest AVR time t.
+const PilSample& at(const std::vector<PilSample>& trajectory, double t) {
+  auto it = std::lower_bound(trajectory.begin(), trajectory.end(), t,
+                             [](const PilSample& s, double v) { return s.avr_time_s < v; });
+  if (it == trajectory.end()) --it;
+  return *it;
+}
+
+std::vector<MspReply> replies_to(const PilRun& run, std::uint8_t command) {
+  std::vector<MspReply> out;
+  for (const MspReply& r : run.msp_replies)
+    if (r.command == command && !r.error) out.push_back(r);
+  return out;
+}
+
+TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
+  const RobotSpec spec = seed_spec();
+  BoardThread b(scripted_drive());
+  const std::string pty = b.board.record().pty_path;
+  ASSERT_EQ(pty.rfind("/dev/pts/", 0), 0u) << pty;
+  while (b.avr_time_s < kFirmwareUp_s) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+
+  const std::filesystem::path dir = UPRIGHT_TEST_OUTPUT_DIR;
+  std::filesystem::create_directories(dir);
+  groundstation::MonitorCommand c;
+  c.port = pty;
+  c.spec = spec;
+  c.design = read_design_file(UPRIGHT_SEED_DESIGN);
+  c.csv_out = (dir / "monitor.csv").string();
+  c.html_out = (dir / "monitor.html").string();
+  c.seconds = kMonitorSeconds;
+  std::ostringstream shown;
+  const auto wall_start = std::chrono::steady_clock::now();
+  const groundstation::MonitorResult m = groundstation::run_monitor_command(c, shown);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  b.stop = true;
+  b.worker.join();
+  const PilRun& run = b.board.record();
+  std::printf("%s", shown.str().c_str());
+
+  // The poll rate, from the log's own timestamps.
+  ASSERT_GE(m.samples.size(), 100u);
+  double largest_gap_s = 0;
+  for (std::size_t i = 1; i < m.samples.size(); ++i)
+    largest_gap_s = std::max(largest_gap_s, m.samples[i].time_s - m.samples[i - 1].time_s);
+  const double logged_s = m.samples.back().time_s - m.samples.front().time_s;
+  const double rate_hz = (m.samples.size() - 1) / logged_s;
+  std::printf("monitor: %zu polls in %.2f s: %.1f Hz, largest gap %.1f ms, %d missed; wall %.1f s\n",
+              m.samples.size(), logged_s, rate_hz, 1e3 * largest_gap_s, m.replies_missed, wall_s);
+  EXPECT_GE(rate_hz, 20.0);
+  EXPECT_GE(logged_s, kMonitorSeconds - 0.1);
+  EXPECT_EQ(m.replies_missed, 0);
+
+  // Every poll's ATTITUDE, STATUS and ANALOG is one the board sent, in order.
+  const auto attitudes = replies_to(run, kMspAttitude), statuses = replies_to(run, kMspStatus),
+             analogs = replies_to(run, kMspAnalog);
+  ASSERT_EQ(attitudes.size(), m.samples.size());
+  ASSERT_EQ(statuses.size(), m.samples.size());
+  ASSERT_EQ(analogs.size(), m.samples.size());
+
+  double worst_tilt_rad = 0, worst_speed_m_s = 0, worst_clock_s = 0, worst_battery_V = 0;
+  int armed_rows = 0, fault_mismatches = 0, arming_mismatches = 0;
+  double turn_sum = 0, speed_error_sum = 0, worst_tilt_over_bound = 0;
+  const double filter_time_constant_s = c.design->gains.filter_time_constant_s;
+  int turn_rows = 0;
+  for (std::size_t k = 0; k < m.samples.size(); ++k) {
+    const groundstation::MonitorSample& s = m.samples[k];
+    const double avr_t = attitudes[k].time_s;
+    const std::int16_t pitch = static_cast<std::int16_t>(attitudes[k].payload[2] | (attitudes[k].payload[3] << 8));
+    EXPECT_NEAR(s.tilt_rad, pitch * kTelemetryStep_rad, 1e-12);
+    if (s.fault_code != statuses[k].payload[11]) ++fault_mismatches;
+    if (s.armed != ((statuses[k].payload[6] & 1) != 0)) ++arming_mismatches;
+    EXPECT_NEAR(s.battery_V, analogs[k].payload[0] * 0.1, 1e-9);
+    // The monitor's clock against the AVR's: the time axis is the robot's within a poll period.
+    // (a figure: a board that cannot keep real time on a busy host lags the wall clock).
+    worst_clock_s = std::max(worst_clock_s, std::fabs((s.time_s - m.samples[0].time_s) - (avr_t - attitudes[0].time_s)));
+    // The plant: the firmware's estimate of the tilt at the reply, within
+    // the telemetry's step, the estimate's error (the spec's accelerometer
+    // zero error and the filter) and one poll period of motion.
+    const PilSample& p = at(run.trajectory, avr_t);
+    if (std::fabs(avr_t - kSagAt_s) > 0.05) {
+      const double pack_V = avr_t < kSagAt_s ? kStartBattery_V : kSaggedBattery_V;
+      worst_battery_V = std::max(worst_battery_V, std::fabs(s.battery_V - pack_V));
+    }
+    if (s.armed) {  // the estimate has converged from its start at 0 by then
+      ++armed_rows;
+      // The estimate: the telemetry's step, the tilt's motion over the up
+      // to two control steps the reply's value is older than the reply, the
+      // offset the spec's accelerometer zero error gives, and what is left
+      // of the filter's start at 0 (it converges with the filter's time
+      // constant from the held start's tilt).
+      const double bound = kTelemetryStep_rad + std::fabs(p.tilt_rate_rad_s) * 2 / spec.mcu.control_rate_hz +
+                           std::atan(std::fabs(spec.imu.accel_bias_m_s2[0]) / standard_gravity_m_s2) +
+                           kHeldTilt_rad * std::exp(-avr_t / filter_time_constant_s);
+      worst_tilt_over_bound = std::max(worst_tilt_over_bound, std::fabs(s.tilt_rad - p.tilt_rad) / bound);
+      worst_tilt_rad = std::max(worst_tilt_rad, std::fabs(s.tilt_rad - p.tilt_rad));
+      const double wheel_m_s = spec.wheels.radius_m() * 0.5 * (p.wheel_rate_rad_s[0] + p.wheel_rate_rad_s[1]);
+      worst_speed_m_s = std::max(worst_speed_m_s, std::fabs(s.wheel_speed_m_s - wheel_m_s));
+      speed_error_sum += s.wheel_speed_m_s - wheel_m_s;
+      EXPECT_EQ(p.drivers_enabled, true) << "armed in the log at AVR " << avr_t << " s, the drivers off";
+    }
+    if (avr_t > 4.0 && avr_t < 5.5) {
+      turn_sum += s.turn_rate_rad_s;
+      ++turn_rows;
+    }
+  }
+  const double mean_turn_dps = turn_sum / std::max(1, turn_rows) * degrees_per_radian;
+  const double mean_speed_error_m_s = speed_error_sum / std::max(1, armed_rows);
+  std::printf("monitor vs board (armed): speed off by %.4f m/s on average; ", mean_speed_error_m_s);
+  std::printf("monitor vs board: tilt %.2f deg, speed %.4f m/s, battery %.3f V, clock %.1f ms at worst; "
+              "%d armed rows; turning %.1f deg/s\n",
+              worst_tilt_rad * degrees_per_radian, worst_speed_m_s, worst_battery_V, 1e3 * worst_clock_s, armed_rows,
+              mean_turn_dps);
+  EXPECT_EQ(fault_mismatches, 0);
+  EXPECT_EQ(arming_mismatches, 0);
+  EXPECT_GT(armed_rows, 50);
+  EXPECT_LE(worst_battery_V, 0.1);
+  // The poll rate in the robot's time too (a lagging board only raises it).
+  EXPECT_GE((attitudes.size() - 1) / (attitudes.back().time_s - attitudes.front().time_s), 20.0);
+  std::printf("tilt against the plant: %.2f of its bound at worst\n", worst_tilt_over_bound);
+  EXPECT_LE(worst_tilt_over_bound, 1.0);
+  // The commanded wheel speed against the rotors': on average the same (a
+  // stepper that does not slip), at worst apart by the rotor's swing about its field.
+  EXPECT_LE(std::fabs(mean_speed_error_m_s), 0.005);
+  EXPECT_LE(worst_speed_m_s, 0.1);
+  EXPECT_GT(std::fabs(mean_turn_dps), 5.0);
+
+  // The files: one CSV row per poll under the documented header; a page of plots.
+  std::ifstream csv(c.csv_out);
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("time_s,tilt_rad,wheel_speed_m_s,turn_rate_rad_s,battery_V,fault_code,fault,armed,", 0), 0u);
+  std::size_t rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, m.samples.size());
+  std::ifstream html(c.html_out);
+  std::stringstream page;
+  page << html.rdbuf();
+  EXPECT_NE(page.str().find("<svg"), std::string::npos);
+  EXPECT_NE(page.str().find("angle_kp"), std::string::npos);
+  EXPECT_NE(shown.str().find("angle_kp 100 % [100..111 %]"), std::string::npos) << shown.str();
+  EXPECT_LT(wall_s, kMonitorSeconds + 2);
+}
+
+}  // namespace
+}  // namespace upright::test
