@@ -2,7 +2,7 @@
 # library, as on the AVR) into an EEPROM image, decoded by the ground
 # station's parser; corrupt and cut-short images, in the library and through
 # `upright blackbox --image` (exit 2, nothing written).
-add_executable(upright_groundstation_tests test_blackbox_record.cpp)
+add_executable(upright_groundstation_tests test_blackbox_record.cpp test_monitor.cpp)
 target_link_libraries(upright_groundstation_tests PRIVATE upright_groundstation upright_firmware_logic upright_spec
                       GTest::gtest_main)
 target_compile_definitions(upright_groundstation_tests PRIVATE

@@ -54,7 +54,9 @@ target_compile_definitions(upright_pil_ground_station_tests PRIVATE
 gtest_discover_tests(upright_pil_ground_station_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 # `upright monitor`'s library on the pty of a board paced at real time (about 6 s of wall time).
 target_link_libraries(upright_pil_monitor_tests PRIVATE upright_groundstation)
-target_compile_definitions(upright_pil_monitor_tests PRIVATE UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/monitor")
+add_dependencies(upright_pil_monitor_tests upright)
+target_compile_definitions(upright_pil_monitor_tests PRIVATE UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/monitor"
+  UPRIGHT_EXE="$<TARGET_FILE:upright>")
 gtest_discover_tests(upright_pil_monitor_tests PROPERTIES LABELS "pil" TIMEOUT 60)
 gtest_discover_tests(upright_pil_faults_tests PROPERTIES LABELS "fault" TIMEOUT 120)
 # The blackbox after two fault cases and a power cycle, downloaded in-process

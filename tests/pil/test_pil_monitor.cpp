@@ -6,6 +6,10 @@
 // writes its CSV log and HTML page. The log is checked against the board's
 // own record: the replies it sent (their AVR times place each logged row on
 // the plant's trajectory) and the plant itself.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +30,7 @@ constexpr double kMonitorSeconds = 5;
 constexpr double kFirmwareUp_s = 0.3;          // past the MPU6050's reset and the first steps
 constexpr double kStartBattery_V = 11.8, kSaggedBattery_V = 11.0, kSagAt_s = 3.5;
 constexpr double kHeldTilt_rad = 0.05;       // inside the seed's 5 deg re-arm angle
+constexpr double kFilterStartsBy_s = 0.4;    // the MPU6050's 100 ms reset and the 256-sample gyro calibration
 constexpr double kTelemetryStep_rad = 0.1 * radians_per_degree;  // ATTITUDE's 0.1 deg
 
 // The board on its thread, running until told to stop; AVR time published for the test's thread.
@@ -155,10 +160,10 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
       // to two control steps the reply's value is older than the reply, the
       // offset the spec's accelerometer zero error gives, and what is left
       // of the filter's start at 0 (it converges with the filter's time
-      // constant from the held start's tilt).
+      // constant from the held start's tilt once the gyro is calibrated).
       const double bound = kTelemetryStep_rad + std::fabs(p.tilt_rate_rad_s) * 2 / spec.mcu.control_rate_hz +
                            std::atan(std::fabs(spec.imu.accel_bias_m_s2[0]) / standard_gravity_m_s2) +
-                           kHeldTilt_rad * std::exp(-avr_t / filter_time_constant_s);
+                           kHeldTilt_rad * std::exp(-(avr_t - kFilterStartsBy_s) / filter_time_constant_s);
       worst_tilt_over_bound = std::max(worst_tilt_over_bound, std::fabs(s.tilt_rad - p.tilt_rad) / bound);
       worst_tilt_rad = std::max(worst_tilt_rad, std::fabs(s.tilt_rad - p.tilt_rad));
       const double wheel_m_s = spec.wheels.radius_m() * 0.5 * (p.wheel_rate_rad_s[0] + p.wheel_rate_rad_s[1]);
@@ -207,6 +212,48 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
   EXPECT_NE(page.str().find("angle_kp"), std::string::npos);
   EXPECT_NE(shown.str().find("angle_kp 100 % [100..111 %]"), std::string::npos) << shown.str();
   EXPECT_LT(wall_s, kMonitorSeconds + 2);
+}
+
+// The command itself as a child process on the board's pty, ended by
+// Ctrl-C (SIGINT): exit 0, the log and the page written with every poll.
+TEST(PilMonitorCommand, CtrlCExitsZeroWithTheLogAndThePageWritten) {
+  BoardThread b(scripted_drive());
+  const std::string pty = b.board.record().pty_path;
+  while (b.avr_time_s < kFirmwareUp_s) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const std::filesystem::path dir = UPRIGHT_TEST_OUTPUT_DIR;
+  std::filesystem::create_directories(dir);
+  const std::string csv = (dir / "ctrl_c.csv").string(), html = (dir / "ctrl_c.html").string();
+  std::filesystem::remove(csv);
+  std::filesystem::remove(html);
+  struct Child {  // killed should an assertion end the test first
+    pid_t pid = -1;
+    ~Child() {
+      if (pid > 0) {
+        kill(pid, SIGKILL);
+        waitpid(pid, nullptr, 0);
+      }
+    }
+  } guard;
+  const pid_t child = guard.pid = fork();
+  if (child == 0) {
+    execl(UPRIGHT_EXE, UPRIGHT_EXE, "monitor", "--port", pty.c_str(), "--spec", UPRIGHT_SEED_SPEC, "--log", csv.c_str(),
+          "--html", html.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  kill(child, SIGINT);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  guard.pid = -1;
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  std::ifstream in(csv);
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(in, line)) ++rows;
+  std::printf("Ctrl-C after 2 s: %d rows\n", rows);
+  EXPECT_GE(rows, 30);  // 2 s at >= 20 Hz, less the connection's start
+  EXPECT_TRUE(std::filesystem::exists(html));
 }
 
 }  // namespace
