@@ -26,23 +26,19 @@ namespace upright::cli {
 
 namespace {
 
+// The parsed options go straight into the library's command; the spec and
+// its design are loaded from spec_path once parsing is done.
 struct MonitorOptions {
-  std::string port, csv_out, html_out, spec_path;
-  double seconds = 0;
-  double timeout_s = 1.0;
+  groundstation::MonitorCommand command;
+  std::string spec_path;
 };
 
 // Set by SIGINT (Ctrl-C); the monitor ends at its next poll and writes its files.
 std::atomic<bool> g_interrupted{false};
 extern "C" void on_sigint(int) { g_interrupted = true; }
 
-void run_monitor(const MonitorOptions& o) {
-  groundstation::MonitorCommand c;
-  c.port = o.port;
-  c.csv_out = o.csv_out;
-  c.html_out = o.html_out;
-  c.seconds = o.seconds;
-  c.reply_timeout_s = o.timeout_s;
+void run_monitor(MonitorOptions& o) {
+  groundstation::MonitorCommand& c = o.command;
   const std::string spec_path = o.spec_path.empty() ? UPRIGHT_SOURCE_DIR "/models/seed-robot.yaml" : o.spec_path;
   c.spec = load_spec(spec_path);
   const std::filesystem::path design = project_paths(spec_path).generated_dir(c.spec.name) / "design.yaml";
@@ -62,12 +58,12 @@ void run_monitor(const MonitorOptions& o) {
 void add_monitor_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("monitor", "Show and log a robot's live MSP telemetry (a real robot or a PIL pty)");
   auto o = std::make_shared<MonitorOptions>();
-  cmd->add_option("--port", o->port, "the robot's serial port (e.g. /dev/rfcomm0, a PIL pty)")->required();
-  cmd->add_option("--log", o->csv_out, "the CSV log to write (docs/GUIDE.md: its columns)");
-  cmd->add_option("--html", o->html_out, "a page of plots to write at the end");
+  cmd->add_option("--port", o->command.port, "the robot's serial port (e.g. /dev/rfcomm0, a PIL pty)")->required();
+  cmd->add_option("--log", o->command.csv_out, "the CSV log to write (docs/GUIDE.md: its columns)");
+  cmd->add_option("--html", o->command.html_out, "a page of plots to write at the end");
   cmd->add_option("--spec", o->spec_path, "the robot's spec: baud, scales, and its design's bands (default: the seed robot)");
-  cmd->add_option("--seconds", o->seconds, "stop after this long (default: at Ctrl-C)")->check(CLI::PositiveNumber);
-  cmd->add_option("--timeout-s", o->timeout_s, "seconds to wait for each reply")->check(CLI::PositiveNumber);
+  cmd->add_option("--seconds", o->command.seconds, "stop after this long (default: at Ctrl-C)")->check(CLI::PositiveNumber);
+  cmd->add_option("--timeout-s", o->command.reply_timeout_s, "seconds to wait for each reply")->check(CLI::PositiveNumber);
   cmd->callback([o] { run_monitor(*o); });
 }
 

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdint>
@@ -20,6 +22,18 @@
 #include "upright/spec_loader.hpp"
 
 namespace upright::test {
+
+// A child process the test started: killed should an assertion end the test
+// first, so it never outlives it. Set pid to -1 once the test has reaped it.
+struct ChildGuard {
+  pid_t pid = -1;
+  ~ChildGuard() {
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+  }
+};
 
 inline RobotSpec seed_spec() { return load_spec(UPRIGHT_SEED_SPEC); }
 inline const char* seed_firmware() { return UPRIGHT_SEED_FIRMWARE; }

@@ -268,16 +268,7 @@ TEST(PilGroundStationCommand, PrintsThePtyAnswersAndCtrlCExitsZeroWithTheCsv) {
   std::filesystem::remove(csv);
   int out[2];
   ASSERT_EQ(pipe(out), 0);
-  // Killed should the test stop at a failed assertion, so it never outlives it.
-  struct Child {
-    pid_t pid = -1;
-    ~Child() {
-      if (pid > 0) {
-        kill(pid, SIGKILL);
-        waitpid(pid, nullptr, 0);
-      }
-    }
-  } guard;
+  ChildGuard guard;  // killed should the test stop at a failed assertion
   const pid_t child = guard.pid = fork();
   if (child == 0) {
     dup2(out[1], STDOUT_FILENO);

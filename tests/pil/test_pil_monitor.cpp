@@ -225,15 +225,7 @@ TEST(PilMonitorCommand, CtrlCExitsZeroWithTheLogAndThePageWritten) {
   const std::string csv = (dir / "ctrl_c.csv").string(), html = (dir / "ctrl_c.html").string();
   std::filesystem::remove(csv);
   std::filesystem::remove(html);
-  struct Child {  // killed should an assertion end the test first
-    pid_t pid = -1;
-    ~Child() {
-      if (pid > 0) {
-        kill(pid, SIGKILL);
-        waitpid(pid, nullptr, 0);
-      }
-    }
-  } guard;
+  ChildGuard guard;  // killed should an assertion end the test first
   const pid_t child = guard.pid = fork();
   if (child == 0) {
     execl(UPRIGHT_EXE, UPRIGHT_EXE, "monitor", "--port", pty.c_str(), "--spec", UPRIGHT_SEED_SPEC, "--log", csv.c_str(),
