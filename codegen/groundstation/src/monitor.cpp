@@ -218,12 +218,14 @@ std::string monitor_csv(const std::vector<MonitorSample>& samples, ActuatorType 
 MonitorResult monitor(MspTransport& link, const MonitorCommand& command, std::ostream& out) {
   MonitorResult result;
   // The first IDENT shows whether anything answers; its failure names the port.
+  const auto stop_requested = [&] { return command.stop_request && command.stop_request->load(); };
   for (int attempt = 1;; ++attempt) {
     try {
       link.exchange(fw::kMspIdent, {});
       break;
     } catch (const StepFailure&) {
       if (attempt == kConnectAttempts) throw;
+      if (stop_requested()) return result;  // Ctrl-C before the robot answered: nothing to log
     }
   }
   const MspReply pid = link.exchange(fw::kMspPid, {});
@@ -239,7 +241,7 @@ MonitorResult monitor(MspTransport& link, const MonitorCommand& command, std::os
   double last_printed_s = -1;
   const ActuatorType actuator = command.spec.actuator.type;
   for (;;) {
-    if (command.stop_request && command.stop_request->load()) break;
+    if (stop_requested()) break;
     if (command.seconds > 0 && seconds_since(result.started) >= command.seconds) break;
     if (const auto sample = poll(link, command.spec, result.started)) {
       result.samples.push_back(*sample);
@@ -251,6 +253,15 @@ MonitorResult monitor(MspTransport& link, const MonitorCommand& command, std::os
       }
     } else {
       ++result.replies_missed;
+      // Said at once, so a robot out of range or switched off is seen as such.
+      const std::string silent = fmt::format("{:7.2f} s  no answer from {} ({} polls missed)",
+                                             seconds_since(result.started), link.name(), result.replies_missed);
+      if (command.live_line == LiveLine::rewritten_in_place) {
+        out << '\r' << silent << "\x1b[K" << std::flush;
+      } else if (seconds_since(result.started) - last_printed_s >= 1) {
+        out << silent << '\n' << std::flush;
+        last_printed_s = seconds_since(result.started);
+      }
     }
     // A tick missed (a slow reply) starts the schedule again rather than
     // polling back to back to catch up.

@@ -78,6 +78,10 @@ MspReply SerialMspClient::exchange(std::uint8_t command, const std::vector<std::
     if (::poll(&p, 1, static_cast<int>(left_ms)) <= 0) continue;
     std::uint8_t buffer[256];
     const ssize_t n = ::read(fd_, buffer, sizeof buffer);
+    // A pty whose board ended, or a Bluetooth link that dropped, polls
+    // readable for ever with nothing to read: say so rather than spin.
+    if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR))
+      throw StepFailure(FailureKind::bad_input, fmt::format("{}: the port closed (the robot's link went away)", port_));
     for (ssize_t i = 0; i < n; ++i)
       if (decoder_.feed(buffer[i], 0) && decoder_.frame().command == command) return decoder_.frame();
   }

@@ -80,8 +80,8 @@ std::vector<LiveGain> live_gains(const std::vector<std::uint8_t>& pid_payload, c
 
 // Polls `link` until `seconds` or the stop request. Throws StepFailure
 // (bad_input naming the port) when the robot does not answer at the start;
-// later a missed reply drops that poll (counted), and the port going away
-// ends the run with what was logged written.
+// later a missed reply drops that poll (counted and shown: a robot out of
+// range or off is seen as such) and polling goes on.
 MonitorResult monitor(MspTransport& link, const MonitorCommand& command, std::ostream& out);
 
 // Opens the port, monitors, then writes the CSV and the HTML page
