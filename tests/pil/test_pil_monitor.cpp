@@ -1,7 +1,8 @@
 // `upright monitor` (issue 17, item 2) against the seed robot's firmware on
 // the PIL board: the board runs in-process on a thread of its own, paced at
 // real time, with its UART on a pseudo-terminal and a scripted drive
-// (PilOptions::drive: forward, then a turn, a battery sag); the monitor, the
+// (PilOptions::drive: forward, then a turn, a battery sag, at the end the
+// IMU reading all zeros); the monitor, the
 // library call behind the command, polls it through the pty for 5 s and
 // writes its CSV log and HTML page. The log is checked against the board's
 // own record: the replies it sent (their AVR times place each logged row on
@@ -29,6 +30,7 @@ constexpr std::uint8_t kMspStatus = 101, kMspAttitude = 108, kMspAnalog = 110;
 constexpr double kMonitorSeconds = 5;
 constexpr double kFirmwareUp_s = 0.3;          // past the MPU6050's reset and the first steps
 constexpr double kStartBattery_V = 11.8, kSaggedBattery_V = 11.0, kSagAt_s = 3.5;
+constexpr double kAllZerosAt_s = 4.0;  // before the monitor's last line a second, at its 4 s
 constexpr double kHeldTilt_rad = 0.05;       // inside the seed's 5 deg re-arm angle
 constexpr double kFilterStartsBy_s = 0.4;    // the MPU6050's 100 ms reset and the 256-sample gyro calibration
 constexpr double kTelemetryStep_rad = 0.1 * radians_per_degree;  // ATTITUDE's 0.1 deg
@@ -60,11 +62,15 @@ PilOptions scripted_drive() {
   o.stop_when_fallen = false;
   o.battery_V = kStartBattery_V;
   o.battery.push_back({kSagAt_s, kSaggedBattery_V});
+  SensorFaultEvent zeros;  // the seed's failure: the IMU reads all zeros; the firmware disarms with fault 3
+  zeros.at_s = kAllZerosAt_s;
+  zeros.faults.all_zeros = true;
+  o.sensor_faults.push_back(zeros);
   for (double t = 1.5; t < 6.0; t += 0.1) {  // EZ-GUI's 10 Hz SET_RAW_RC: forward, then forward and turning
     RcFrame f;
     f.at_s = t;
     f.channels[1] = 1600;
-    if (t >= 3.5) f.channels[0] = 1400;
+    if (t >= 3.0) f.channels[0] = 1400;
     o.drive.push_back(f);
   }
   return o;
@@ -154,7 +160,7 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
       const double pack_V = avr_t < kSagAt_s ? kStartBattery_V : kSaggedBattery_V;
       worst_battery_V = std::max(worst_battery_V, std::fabs(s.battery_V - pack_V));
     }
-    if (s.armed) {  // the estimate has converged from its start at 0 by then
+    if (s.armed && avr_t < kAllZerosAt_s) {  // the estimate has converged from its start at 0 by then
       ++armed_rows;
       // The estimate: the telemetry's step, the tilt's motion over the up
       // to two control steps the reply's value is older than the reply, the
@@ -171,7 +177,7 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
       speed_error_sum += s.wheel_speed_m_s - wheel_m_s;
       EXPECT_EQ(p.drivers_enabled, true) << "armed in the log at AVR " << avr_t << " s, the drivers off";
     }
-    if (avr_t > 4.0 && avr_t < 5.5) {
+    if (avr_t > 3.4 && avr_t < kAllZerosAt_s) {
       turn_sum += s.turn_rate_rad_s;
       ++turn_rows;
     }
@@ -196,6 +202,10 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
   EXPECT_LE(std::fabs(mean_speed_error_m_s), 0.005);
   EXPECT_LE(worst_speed_m_s, 0.1);
   EXPECT_GT(std::fabs(mean_turn_dps), 5.0);
+  // The IMU's failure, in words, in the log and on the line, and the robot disarmed.
+  ASSERT_EQ(m.samples.back().fault_code, 3) << "the last STATUS";
+  EXPECT_FALSE(m.samples.back().armed);
+  EXPECT_NE(shown.str().find("fault imu_all_zero"), std::string::npos) << shown.str();
 
   // The files: one CSV row per poll under the documented header; a page of plots.
   std::ifstream csv(c.csv_out);
@@ -210,6 +220,7 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
   page << html.rdbuf();
   EXPECT_NE(page.str().find("<svg"), std::string::npos);
   EXPECT_NE(page.str().find("angle_kp"), std::string::npos);
+  EXPECT_NE(page.str().find("every accelerometer and gyro byte reads zero"), std::string::npos);
   EXPECT_NE(shown.str().find("angle_kp 100 % [100..111 %]"), std::string::npos) << shown.str();
   EXPECT_LT(wall_s, kMonitorSeconds + 2);
 }
