@@ -1,7 +1,7 @@
 // upright monitor --port DEV [--log FILE.csv] [--html FILE.html] [--spec SPEC] [--seconds T]
 //
 // Polls the robot's MSP telemetry (real, or `upright pil SPEC --pty`) at
-// 25 Hz and shows tilt, speed, turn rate, battery, arming, the fault in
+// 30 Hz and shows tilt, speed, turn rate, battery, arming, the fault in
 // words, the loop load and the live gains beside their live-tuning bands:
 // one line rewritten in place on a terminal, a line a second otherwise.
 // Runs until Ctrl-C (exit 0, the log and page written) or --seconds. The

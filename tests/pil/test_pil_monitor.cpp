@@ -27,7 +27,7 @@ namespace upright::test {
 namespace {
 
 constexpr std::uint8_t kMspStatus = 101, kMspAttitude = 108, kMspAnalog = 110;
-constexpr double kMonitorSeconds = 5;
+constexpr double kScriptEnd_s = 5.3;            // AVR time: the monitor starts at kFirmwareUp_s, so 5 s of it
 constexpr double kFirmwareUp_s = 0.3;          // past the MPU6050's reset and the first steps
 constexpr double kStartBattery_V = 11.8, kSaggedBattery_V = 11.0, kSagAt_s = 3.5;
 constexpr double kAllZerosAt_s = 4.0;  // before the monitor's last line a second, at its 4 s
@@ -35,15 +35,28 @@ constexpr double kHeldTilt_rad = 0.05;       // inside the seed's 5 deg re-arm a
 constexpr double kFilterStartsBy_s = 0.4;    // the MPU6050's 100 ms reset and the 256-sample gyro calibration
 constexpr double kTelemetryStep_rad = 0.1 * radians_per_degree;  // ATTITUDE's 0.1 deg
 
-// The board on its thread, running until told to stop; AVR time published for the test's thread.
+// The board on its thread, running until told to stop; AVR time published
+// for the test's thread, and `script_done` set once AVR time reaches
+// done_at_s: the monitor's stop request. A board that cannot keep real time
+// on a busy host (the tests share two cores) then still plays the whole
+// script to the monitor, which takes longer in wall time; kWallLimit_s
+// bounds that.
+constexpr double kWallLimit_s = 20;
 struct BoardThread {
   PilBoard board;
-  std::atomic<bool> stop{false};
+  std::atomic<bool> stop{false}, script_done{false};
   std::atomic<double> avr_time_s{0};
   std::thread worker;
-  explicit BoardThread(const PilOptions& o) : board(seed_spec(), seed_firmware(), o) {
-    worker = std::thread([this] {
-      while (!stop && board.run_until(board.time_s() + 0.005)) avr_time_s = board.time_s();
+  BoardThread(const PilOptions& o, double done_at_s, const RobotSpec& spec = seed_spec(),
+              const std::string& elf = seed_firmware())
+      : board(spec, elf, o) {
+    worker = std::thread([this, done_at_s] {
+      const auto start = std::chrono::steady_clock::now();
+      while (!stop && board.run_until(board.time_s() + 0.005)) {
+        avr_time_s = board.time_s();
+        const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (avr_time_s >= done_at_s || wall_s > kWallLimit_s) script_done = true;
+      }
     });
   }
   ~BoardThread() {
@@ -93,7 +106,7 @@ std::vector<MspReply> replies_to(const PilRun& run, std::uint8_t command) {
 
 TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
   const RobotSpec spec = seed_spec();
-  BoardThread b(scripted_drive());
+  BoardThread b(scripted_drive(), kScriptEnd_s);
   const std::string pty = b.board.record().pty_path;
   ASSERT_EQ(pty.rfind("/dev/pts/", 0), 0u) << pty;
   while (b.avr_time_s < kFirmwareUp_s) std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -106,7 +119,7 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
   c.design = read_design_file(UPRIGHT_SEED_DESIGN);
   c.csv_out = (dir / "monitor.csv").string();
   c.html_out = (dir / "monitor.html").string();
-  c.seconds = kMonitorSeconds;
+  c.stop_request = &b.script_done;
   std::ostringstream shown;
   const auto wall_start = std::chrono::steady_clock::now();
   const groundstation::MonitorResult m = groundstation::run_monitor_command(c, shown);
@@ -126,7 +139,6 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
   std::printf("monitor: %zu polls in %.2f s: %.1f Hz, largest gap %.1f ms, %d missed; wall %.1f s\n",
               m.samples.size(), logged_s, rate_hz, 1e3 * largest_gap_s, m.replies_missed, wall_s);
   EXPECT_GE(rate_hz, 20.0);
-  EXPECT_GE(logged_s, kMonitorSeconds - 0.1);
   EXPECT_EQ(m.replies_missed, 0);
 
   // Every poll's ATTITUDE, STATUS and ANALOG is one the board sent, in order.
@@ -135,6 +147,7 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
   ASSERT_EQ(attitudes.size(), m.samples.size());
   ASSERT_EQ(statuses.size(), m.samples.size());
   ASSERT_EQ(analogs.size(), m.samples.size());
+  EXPECT_GE(attitudes.back().time_s - attitudes.front().time_s, 4.9);  // 5 s of the robot's time, the script's
 
   double worst_tilt_rad = 0, worst_speed_m_s = 0, worst_clock_s = 0, worst_battery_V = 0;
   int armed_rows = 0, fault_mismatches = 0, arming_mismatches = 0;
@@ -175,7 +188,14 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
       const double wheel_m_s = spec.wheels.radius_m() * 0.5 * (p.wheel_rate_rad_s[0] + p.wheel_rate_rad_s[1]);
       worst_speed_m_s = std::max(worst_speed_m_s, std::fabs(s.wheel_speed_m_s - wheel_m_s));
       speed_error_sum += s.wheel_speed_m_s - wheel_m_s;
-      EXPECT_EQ(p.drivers_enabled, true) << "armed in the log at AVR " << avr_t << " s, the drivers off";
+      // STATUS reports the last step's arming: the drivers were on within
+      // two control steps before its reply.
+      const double status_t = statuses[k].time_s, steps2_s = 2 / spec.mcu.control_rate_hz;
+      bool drivers_on = false;
+      for (const PilSample& q : run.trajectory)
+        drivers_on = drivers_on || (q.avr_time_s >= status_t - steps2_s - 1e-3 && q.avr_time_s <= status_t + 1e-3 &&
+                                    q.drivers_enabled);
+      EXPECT_TRUE(drivers_on) << "armed in the log at AVR " << status_t << " s, the drivers off";
     }
     if (avr_t > 3.4 && avr_t < kAllZerosAt_s) {
       turn_sum += s.turn_rate_rad_s;
@@ -222,13 +242,56 @@ TEST(PilMonitor, FiveSecondsOfAScriptedDriveLoggedAgainstTheBoardsRecord) {
   EXPECT_NE(page.str().find("angle_kp"), std::string::npos);
   EXPECT_NE(page.str().find("every accelerometer and gyro byte reads zero"), std::string::npos);
   EXPECT_NE(shown.str().find("angle_kp 100 % [100..111 %]"), std::string::npos) << shown.str();
-  EXPECT_LT(wall_s, kMonitorSeconds + 2);
+  EXPECT_LT(wall_s, kWallLimit_s);
+}
+
+// The DC robot reports duties, not a speed: the log leaves the speed empty,
+// names its motor columns as duties, and the line says what it shows.
+TEST(PilMonitor, ADcRobotsDutiesAreShownAndNoSpeedIsMadeUp) {
+  const RobotSpec spec = load_spec(UPRIGHT_DC_SPEC);
+  PilOptions o;
+  o.pty = true;
+  o.pacing = Pacing::wall_clock;
+  o.seconds = 1e9;
+  o.initial_tilt_rad = kHeldTilt_rad;
+  o.hand.hold = true;
+  o.stop_when_fallen = false;
+  BoardThread b(o, kFirmwareUp_s + 2.5, spec, UPRIGHT_DC_FIRMWARE);
+  while (b.avr_time_s < kFirmwareUp_s) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  groundstation::MonitorCommand c;
+  c.port = b.board.record().pty_path;
+  c.spec = spec;
+  c.stop_request = &b.script_done;
+  std::ostringstream shown;
+  const groundstation::MonitorResult m = groundstation::run_monitor_command(c, shown);
+  b.stop = true;
+  b.worker.join();
+  ASSERT_GE(m.samples.size(), 50u);
+  const auto motors = replies_to(b.board.record(), 104);
+  ASSERT_EQ(motors.size(), m.samples.size());
+  int armed_rows = 0;
+  double largest_duty = 0;
+  for (std::size_t k = 0; k < m.samples.size(); ++k) {
+    const groundstation::MonitorSample& s = m.samples[k];
+    EXPECT_TRUE(std::isnan(s.wheel_speed_m_s));
+    const int left = motors[k].payload[0] | (motors[k].payload[1] << 8);
+    EXPECT_NEAR(s.motor_command[0], (left - 1500) / 500.0, 1e-12);  // MOTOR: 1500 +- 500 is duty +-1
+    armed_rows += s.armed ? 1 : 0;
+    largest_duty = std::max(largest_duty, std::fabs(s.motor_command[0]));
+  }
+  std::printf("DC: %zu polls, %d armed, largest duty %.3f\n", m.samples.size(), armed_rows, largest_duty);
+  EXPECT_GT(armed_rows, 0);
+  EXPECT_GT(largest_duty, 0.0);
+  EXPECT_LE(largest_duty, 1.0);
+  EXPECT_NE(shown.str().find("(DC: no speed reported)"), std::string::npos) << shown.str();
+  const std::string csv = groundstation::monitor_csv(m.samples, spec.actuator.type);
+  EXPECT_NE(csv.substr(0, csv.find('\n')).find(",left_duty,right_duty"), std::string::npos);
 }
 
 // The command itself as a child process on the board's pty, ended by
 // Ctrl-C (SIGINT): exit 0, the log and the page written with every poll.
 TEST(PilMonitorCommand, CtrlCExitsZeroWithTheLogAndThePageWritten) {
-  BoardThread b(scripted_drive());
+  BoardThread b(scripted_drive(), kScriptEnd_s);
   const std::string pty = b.board.record().pty_path;
   while (b.avr_time_s < kFirmwareUp_s) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const std::filesystem::path dir = UPRIGHT_TEST_OUTPUT_DIR;

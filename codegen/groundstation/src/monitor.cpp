@@ -29,17 +29,12 @@ constexpr int kConnectAttempts = 3;  // an Arduino on USB resets when its port o
 
 using Clock = std::chrono::steady_clock;
 
-// The reply to `command` parsed into `message`; false when the reply did not
-// come, is an error or does not parse (a dropped poll).
+// A reply parsed into `message`; false when it did not come, is an error or
+// does not parse (a dropped poll).
 template <class Message>
-bool ask(MspTransport& link, std::uint8_t command, Message& message) {
-  try {
-    const MspReply reply = link.exchange(command, {});
-    return !reply.error && reply.payload.size() <= fw::kMspMaxPayload &&
-           fw::msp_parse(reply.payload.data(), static_cast<std::uint8_t>(reply.payload.size()), message);
-  } catch (const StepFailure&) {
-    return false;
-  }
+bool parsed(const std::optional<MspReply>& reply, Message& message) {
+  return reply && !reply->error && reply->payload.size() <= fw::kMspMaxPayload &&
+         fw::msp_parse(reply->payload.data(), static_cast<std::uint8_t>(reply->payload.size()), message);
 }
 
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
@@ -61,15 +56,20 @@ double wheel_speed_m_s(const std::array<double, 2>& command, const RobotSpec& sp
 // One poll: every message, or nullopt when one did not answer.
 std::optional<MonitorSample> poll(MspTransport& link, const RobotSpec& spec, Clock::time_point start) {
   MonitorSample s;
-  fw::MspAttitude attitude{};
-  if (!ask(link, fw::kMspAttitude, attitude)) return std::nullopt;
+  std::vector<std::optional<MspReply>> replies;
+  try {
+    replies = link.exchange_all({fw::kMspAttitude, fw::kMspStatus, fw::kMspRawImu, fw::kMspAnalog, fw::kMspMotor});
+  } catch (const StepFailure&) {
+    return std::nullopt;  // the port went away: shown as a robot that does not answer
+  }
   s.time_s = seconds_since(start);
+  fw::MspAttitude attitude{};
   fw::MspStatus status{};
   fw::MspRawImu imu{};
   fw::MspAnalog analog{};
   fw::MspChannels motor{};
-  if (!ask(link, fw::kMspStatus, status) || !ask(link, fw::kMspRawImu, imu) || !ask(link, fw::kMspAnalog, analog) ||
-      !ask(link, fw::kMspMotor, motor))
+  if (!parsed(replies[0], attitude) || !parsed(replies[1], status) || !parsed(replies[2], imu) ||
+      !parsed(replies[3], analog) || !parsed(replies[4], motor))
     return std::nullopt;
   s.tilt_rad = attitude.pitch_decideg * 0.1 * radians_per_degree;
   s.cycle_time_s = status.cycle_time_us * 1e-6;

@@ -56,8 +56,19 @@ SerialMspClient::~SerialMspClient() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-MspReply SerialMspClient::exchange(std::uint8_t command, const std::vector<std::uint8_t>& payload) {
-  const std::vector<std::uint8_t> request = msp_request(command, payload);
+std::vector<std::optional<MspReply>> MspTransport::exchange_all(const std::vector<std::uint8_t>& commands) {
+  std::vector<std::optional<MspReply>> replies;
+  for (std::uint8_t command : commands) {
+    try {
+      replies.push_back(exchange(command, {}));
+    } catch (const StepFailure&) {
+      replies.push_back(std::nullopt);
+    }
+  }
+  return replies;
+}
+
+void SerialMspClient::write_all(const std::vector<std::uint8_t>& request) {
   for (std::size_t sent = 0; sent < request.size();) {
     const ssize_t n = ::write(fd_, request.data() + sent, request.size() - sent);
     if (n < 0 && errno != EAGAIN && errno != EINTR)
@@ -68,12 +79,16 @@ MspReply SerialMspClient::exchange(std::uint8_t command, const std::vector<std::
       ::poll(&p, 1, 10);
     }
   }
+}
+
+template <class Done>
+bool SerialMspClient::read_until(Done done) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point deadline =
       Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(reply_timeout_s_));
   for (;;) {
     const auto left_ms = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-    if (left_ms <= 0) break;
+    if (left_ms <= 0) return false;
     pollfd p{fd_, POLLIN, 0};
     if (::poll(&p, 1, static_cast<int>(left_ms)) <= 0) continue;
     std::uint8_t buffer[256];
@@ -83,12 +98,44 @@ MspReply SerialMspClient::exchange(std::uint8_t command, const std::vector<std::
     if (n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR))
       throw StepFailure(FailureKind::bad_input, fmt::format("{}: the port closed (the robot's link went away)", port_));
     for (ssize_t i = 0; i < n; ++i)
-      if (decoder_.feed(buffer[i], 0) && decoder_.frame().command == command) return decoder_.frame();
+      if (decoder_.feed(buffer[i], 0) && done(decoder_.frame())) return true;
   }
+}
+
+MspReply SerialMspClient::exchange(std::uint8_t command, const std::vector<std::uint8_t>& payload) {
+  write_all(msp_request(command, payload));
+  MspReply reply;
+  const bool answered = read_until([&](const MspReply& frame) {
+    if (frame.command != command) return false;
+    reply = frame;
+    return true;
+  });
+  if (answered) return reply;
   throw StepFailure(FailureKind::bad_input,
                     fmt::format("{}: no answer to MSP command {} within {:.1f} s (is the robot on, paired, at the "
                                 "spec's baud?)",
                                 port_, command, reply_timeout_s_));
+}
+
+std::vector<std::optional<MspReply>> SerialMspClient::exchange_all(const std::vector<std::uint8_t>& commands) {
+  std::vector<std::uint8_t> requests;
+  for (std::uint8_t command : commands) {
+    const std::vector<std::uint8_t> one = msp_request(command);
+    requests.insert(requests.end(), one.begin(), one.end());
+  }
+  write_all(requests);
+  std::vector<std::optional<MspReply>> replies(commands.size());
+  std::size_t missing = commands.size();
+  read_until([&](const MspReply& frame) {
+    for (std::size_t i = 0; i < commands.size(); ++i)
+      if (!replies[i] && commands[i] == frame.command) {
+        replies[i] = frame;
+        --missing;
+        break;
+      }
+    return missing == 0;
+  });
+  return replies;
 }
 
 }  // namespace upright::groundstation

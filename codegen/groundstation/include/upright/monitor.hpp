@@ -21,7 +21,7 @@ namespace upright::groundstation {
 
 // One poll of the telemetry, converted to SI with the spec's scales.
 struct MonitorSample {
-  double time_s = 0;               // from the monitor's start, when ATTITUDE's reply came
+  double time_s = 0;               // from the monitor's start, when the poll's last reply came
   double tilt_rad = 0;             // the firmware's estimate (ATTITUDE pitch, 0.1 deg steps)
   // Stepper: the wheels' commanded rate relative to the body (MOTOR, the
   // mean of both) times the wheel radius; a stepper that does not slip turns
@@ -58,7 +58,7 @@ struct MonitorCommand {
   std::string csv_out;                  // optional
   std::string html_out;                 // optional
   double seconds = 0;                   // 0: until stop_request
-  double poll_rate_hz = 25;
+  double poll_rate_hz = 30;           // above the 20 Hz asked for, so a stalled host or link still averages more
   double reply_timeout_s = 1.0;
   LiveLine live_line = LiveLine::one_per_second;
   const std::atomic<bool>* stop_request = nullptr;  // e.g. set by SIGINT
