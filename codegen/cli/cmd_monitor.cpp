@@ -3,12 +3,14 @@
 // Polls the robot's MSP telemetry (real, or `upright pil SPEC --pty`) at
 // 30 Hz and shows tilt, speed, turn rate, battery, arming, the fault in
 // words, the loop load and the live gains beside their live-tuning bands:
-// one line rewritten in place on a terminal, a line a second otherwise.
+// the gains once at the start, then one line rewritten in place on a
+// terminal (cut to its width), a line a second otherwise.
 // Runs until Ctrl-C (exit 0, the log and page written) or --seconds. The
 // spec (default: the seed robot) gives the baud and the scales; its design
 // (generated/<robot>/design.yaml) the bands. Exit 2 for bad input: a port
 // that cannot be opened or does not answer (named), a spec or design that
 // cannot be read.
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -48,6 +50,9 @@ void run_monitor(MonitorOptions& o) {
   if (std::filesystem::exists(design)) c.design = read_design_file(design.string());
   c.live_line = ::isatty(STDOUT_FILENO) ? groundstation::LiveLine::rewritten_in_place
                                         : groundstation::LiveLine::one_per_second;
+  winsize size{};
+  if (c.live_line == groundstation::LiveLine::rewritten_in_place && ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0)
+    c.line_width = size.ws_col;
   c.stop_request = &g_interrupted;
   std::signal(SIGINT, on_sigint);
   groundstation::run_monitor_command(c, std::cout);

@@ -50,10 +50,12 @@ TEST(MonitorLiveGains, PidRowsMapToTheGainsWithTheDesignsBands) {
   EXPECT_EQ(gains[4].percent, 120);
   MonitorSample s;
   s.fault_code = 7;
-  const std::string line = monitor_line(s, gains, ActuatorType::stepper);
-  EXPECT_NE(line.find("fault fall"), std::string::npos) << line;
-  EXPECT_NE(line.find("angle_kp 105 % [100..111 %]"), std::string::npos) << line;
-  EXPECT_NE(line.find("speed_kp 95 % [band unknown]"), std::string::npos) << line;
+  const std::string line = monitor_line(s, ActuatorType::stepper);
+  // Within the first 60 columns: a narrow terminal, which cuts the line, still shows it.
+  EXPECT_LT(line.find("fault fall"), 60u) << line;
+  const std::string shown = gains_line(gains);
+  EXPECT_NE(shown.find("angle_kp 105 % [100..111 %]"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("speed_kp 95 % [band unknown]"), std::string::npos) << shown;
 }
 
 TEST(MonitorCsv, HeaderCarriesUnitsAndADcRobotLeavesTheSpeedEmpty) {

@@ -163,6 +163,12 @@ std::string monitor_html(const MonitorCommand& command, const MonitorResult& res
   return html;
 }
 
+// A line rewritten with \r must not wrap: \r returns to the start of the
+// last row only.
+std::string fitted(const std::string& line, int width) {
+  return width > 1 && line.size() >= static_cast<std::size_t>(width) ? line.substr(0, width - 1) : line;
+}
+
 }  // namespace
 
 std::vector<LiveGain> live_gains(const std::vector<std::uint8_t>& pid, const std::optional<DesignFile>& design) {
@@ -183,18 +189,22 @@ std::vector<LiveGain> live_gains(const std::vector<std::uint8_t>& pid, const std
   return gains;
 }
 
-std::string monitor_line(const MonitorSample& s, const std::vector<LiveGain>& gains, ActuatorType actuator) {
+std::string gains_line(const std::vector<LiveGain>& gains) {
+  std::string line = "live gains, percent of the generated [the band SET_PID accepts]:";
+  for (const LiveGain& g : gains) line += fmt::format("  {} {} % [{}]", g.gain, g.percent, band_text(g));
+  return line;
+}
+
+std::string monitor_line(const MonitorSample& s, ActuatorType actuator) {
   const std::string speed =
       actuator == ActuatorType::stepper
           ? fmt::format("speed {:+.2f} m/s (commanded wheels)", s.wheel_speed_m_s)
           : fmt::format("duty {:+.2f} {:+.2f} (DC: no speed reported)", s.motor_command[0], s.motor_command[1]);
-  std::string line = fmt::format("{:7.2f} s  tilt {:+6.1f} deg  {}  turn {:+6.1f} deg/s  battery {:4.1f} V  {}  "
-                                 "fault {}  load {:3.0f} %",
-                                 s.time_s, s.tilt_rad * degrees_per_radian, speed, s.turn_rate_rad_s * degrees_per_radian, s.battery_V,
-                                 s.armed ? "armed" : "disarmed", fault_name(s.fault_code).name, 100 * s.loop_load);
-  for (const LiveGain& g : gains)
-    line += fmt::format("  {} {} % [{}]", g.gain, g.percent, band_text(g));
-  return line;
+  // What matters most first: a terminal too narrow cuts the end.
+  return fmt::format("{:7.2f} s  tilt {:+5.1f} deg  {}  fault {}  {:4.1f} V  load {:3.0f} %  turn {:+6.1f} deg/s  {}",
+                     s.time_s, s.tilt_rad * degrees_per_radian, s.armed ? "armed" : "disarmed",
+                     fault_name(s.fault_code).name, s.battery_V, 100 * s.loop_load,
+                     s.turn_rate_rad_s * degrees_per_radian, speed);
 }
 
 std::string monitor_csv(const std::vector<MonitorSample>& samples, ActuatorType actuator) {
@@ -234,6 +244,7 @@ MonitorResult monitor(MspTransport& link, const MonitorCommand& command, std::os
                       fmt::format("{}: the PID reply has {} bytes, not MultiWii's {}", link.name(), pid.payload.size(),
                                   fw::kMspPidSize));
   result.gains = live_gains(pid.payload, command.design);
+  out << gains_line(result.gains) << '\n';  // PID is read once: said once, above the live line
 
   const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1 / command.poll_rate_hz));
   result.started = Clock::now();
@@ -246,9 +257,9 @@ MonitorResult monitor(MspTransport& link, const MonitorCommand& command, std::os
     if (const auto sample = poll(link, command.spec, result.started)) {
       result.samples.push_back(*sample);
       if (command.live_line == LiveLine::rewritten_in_place) {
-        out << '\r' << monitor_line(*sample, result.gains, actuator) << "\x1b[K" << std::flush;
+        out << '\r' << fitted(monitor_line(*sample, actuator), command.line_width) << "\x1b[K" << std::flush;
       } else if (sample->time_s - last_printed_s >= 1) {
-        out << monitor_line(*sample, result.gains, actuator) << '\n' << std::flush;
+        out << monitor_line(*sample, actuator) << '\n' << std::flush;
         last_printed_s = sample->time_s;
       }
     } else {
@@ -257,7 +268,7 @@ MonitorResult monitor(MspTransport& link, const MonitorCommand& command, std::os
       const std::string silent = fmt::format("{:7.2f} s  no answer from {} ({} polls missed)",
                                              seconds_since(result.started), link.name(), result.replies_missed);
       if (command.live_line == LiveLine::rewritten_in_place) {
-        out << '\r' << silent << "\x1b[K" << std::flush;
+        out << '\r' << fitted(silent, command.line_width) << "\x1b[K" << std::flush;
       } else if (seconds_since(result.started) - last_printed_s >= 1) {
         out << silent << '\n' << std::flush;
         last_printed_s = seconds_since(result.started);

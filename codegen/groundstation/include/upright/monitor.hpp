@@ -61,6 +61,7 @@ struct MonitorCommand {
   double poll_rate_hz = 30;           // above the 20 Hz asked for, so a stalled host or link still averages more
   double reply_timeout_s = 1.0;
   LiveLine live_line = LiveLine::one_per_second;
+  int line_width = 0;                   // rewritten_in_place: the terminal's columns (0: unknown)
   const std::atomic<bool>* stop_request = nullptr;  // e.g. set by SIGINT
 };
 
@@ -74,7 +75,9 @@ struct MonitorResult {
 // The samples as CSV (the header documented in docs/GUIDE.md, units in the names).
 std::string monitor_csv(const std::vector<MonitorSample>& samples, ActuatorType actuator);
 // The live line of one sample.
-std::string monitor_line(const MonitorSample& sample, const std::vector<LiveGain>& gains, ActuatorType actuator);
+std::string monitor_line(const MonitorSample& sample, ActuatorType actuator);
+// The gains beside their bands, shown once above the live line (PID is read once).
+std::string gains_line(const std::vector<LiveGain>& gains);
 // The gains reported by PID (its 30 bytes), with the design's bands.
 std::vector<LiveGain> live_gains(const std::vector<std::uint8_t>& pid_payload, const std::optional<DesignFile>& design);
 
