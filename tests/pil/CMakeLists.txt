@@ -53,13 +53,15 @@ target_compile_definitions(upright_pil_ground_station_tests PRIVATE
   UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/ground-station")
 gtest_discover_tests(upright_pil_ground_station_tests PROPERTIES LABELS "pil" TIMEOUT 120)
 # `upright monitor`'s library on the pty of a board paced at real time (about 6 s of wall time).
+# Run alone: a board that must keep real time and answer within a poll
+# period cannot share the two cores with a PIL test running flat out.
 target_link_libraries(upright_pil_monitor_tests PRIVATE upright_groundstation)
 add_dependencies(upright_pil_monitor_tests upright upright_pil_dc_firmware)
 target_compile_definitions(upright_pil_monitor_tests PRIVATE UPRIGHT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/monitor"
   UPRIGHT_EXE="$<TARGET_FILE:upright>"
   UPRIGHT_DC_SPEC="${PROJECT_SOURCE_DIR}/models/dc-encoder-robot.yaml"
   UPRIGHT_DC_FIRMWARE="${CMAKE_CURRENT_BINARY_DIR}/avr/dc-encoder-robot/cmake/upright_firmware.elf")
-gtest_discover_tests(upright_pil_monitor_tests PROPERTIES LABELS "pil" TIMEOUT 60)
+gtest_discover_tests(upright_pil_monitor_tests PROPERTIES LABELS "pil" TIMEOUT 60 RUN_SERIAL TRUE)
 gtest_discover_tests(upright_pil_faults_tests PROPERTIES LABELS "fault" TIMEOUT 120)
 # The blackbox after two fault cases and a power cycle, downloaded in-process
 # and through a pty by `upright blackbox` (labels pil and fault).
