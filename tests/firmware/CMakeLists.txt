@@ -18,6 +18,7 @@ add_executable(upright_firmware_tests
   storage_test.cpp
   blackbox_test.cpp
   step_rate_test.cpp
+  wiring_check_test.cpp
 )
 target_link_libraries(upright_firmware_tests PRIVATE upright_firmware_logic GTest::gtest_main)
 gtest_discover_tests(upright_firmware_tests PROPERTIES LABELS "unit")
