@@ -21,6 +21,7 @@
 #include "safety/led_pattern.hpp"
 #include "safety/link_watchdog.hpp"
 #include "safety/supervisor.hpp"
+#include "safety/wiring_check.hpp"
 #include "storage/blackbox.hpp"
 #include "storage/tuned_params.hpp"
 #include "upright_firmware_config.hpp"
@@ -96,6 +97,33 @@ const BlackboxConfig kBlackboxConfig = {kBlackboxCapacity, kBlackboxStepsPerSamp
                                         kConfigId};
 uint8_t g_blackbox_ring[blackbox_data_bytes(kBlackboxCapacity)];
 Blackbox g_blackbox(kBlackboxConfig, g_blackbox_ring);
+
+// The wiring self-test's bounds for this spec (safety/wiring_check.hpp).
+// The reaction a pulse must show is a body angle of 0.04 deg: the seed robot
+// (wheel and rotor 2.2e-5 kg m^2, body 4.23e-3 kg m^2 about the axle) turns
+// its free body by 0.16 deg backward for the 0.55 rad a wheel travels in a
+// 0.1 s pulse to 1 rev/s; a quarter of that leaves room for a hand that
+// damps the reaction, and is 50 times the summed gyro noise (0.005 deg/s per
+// root Hz over the DLPF's 20 Hz, 50 samples).
+struct WiringLimits {
+  static constexpr uint16_t kHoldSamples = samples_within_ms(kRearmHoldMs, kControlRateHz);
+  static constexpr int16_t kGravityMinLsb = static_cast<int16_t>(kAccelLsbPerG / 16 * 15);  // cos 20 deg
+  static constexpr int16_t kCrossMaxLsb = static_cast<int16_t>(kAccelLsbPerG / 32 * 11);    // sin 20 deg
+  static constexpr int16_t kStillRateLsb = kCalibrationStillSpreadLsb;
+  static constexpr uint16_t kPulseSamples = samples_within_ms(100, kControlRateHz);
+  static constexpr uint16_t kObserveSamples = samples_within_ms(120, kControlRateHz);  // the spin-down's tail
+#if UPRIGHT_CONFIG_DC_MOTOR
+  static constexpr int16_t kPulseCommand = static_cast<int16_t>(kPwmResolutionCounts / 4);
+  static constexpr WiringFeedback kFeedback = kWiringGyroAndEncoders;
+#else
+  static constexpr int16_t kPulseCommand = static_cast<int16_t>(200 * kMicrosteps);  // 1 rev/s of a 200-step motor
+  static constexpr WiringFeedback kFeedback = kWiringGyroOnly;
+#endif
+  // 0.04 deg as a sum of pitch-rate samples: deg x LSB/(deg/s) x samples/s.
+  static constexpr int32_t kReactionMin = static_cast<int32_t>(kGyroLsbPerDpsX10) * kControlRateHz * 4 / 1000;
+  static constexpr int16_t kEncoderMinCounts = 8;
+};
+WiringCheck<WiringLimits> g_wiring;
 
 uint8_t g_driver_fault;    // from set-up or recovery: absent, wrong WHO_AM_I
 uint8_t g_recovery_wait;
@@ -186,6 +214,10 @@ bool act_on_requests(bool armed) {
     g_accel_calibration.start();
     g_requests.acc_calibration = false;
   }
+  if (g_requests.wiring_test && !armed) {
+    g_wiring.start();
+    g_requests.wiring_test = false;
+  }
   if (g_requests.eeprom_write && !armed) {
     WatchedEepromStore eeprom;
     store_tuned_params(eeprom, kConfigId, g_params);
@@ -259,15 +291,31 @@ uint8_t system_fault(bool battery_low) {
   uint8_t f = battery_low ? uint8_t(kFaultLowBattery) : uint8_t(kFaultNone);
   if (g_overrun_run >= kOverrunFaultSteps) f = worse_fault(f, kFaultOverrun);
   if (!g_gyro_calibration.done() && g_calibration_moved) f = worse_fault(f, kFaultCalibration);
-  return f;
+  return worse_fault(f, g_wiring.fault());  // a wiring fault stands until the self-test passes
 }
 
-// Pitch rate about the calibrated bias beyond the calibration's still limit
-// (the supervisor does not arm before calibration, so the bias is known).
+// Pitch rate about the calibrated bias, gyro LSB x 2^-8.
+int32_t pitch_rate_q8(const ImuSample& s) {
+  return static_cast<int32_t>(s.gyro[1]) * 256 - g_gyro_calibration.bias_q8();
+}
+
+// Beyond the calibration's still limit (the supervisor does not arm before
+// calibration, so the bias is known).
 bool moving(const ImuSample& s) {
-  const int32_t rate_q8 = static_cast<int32_t>(s.gyro[1]) * 256 - g_gyro_calibration.bias_q8();
+  const int32_t rate_q8 = pitch_rate_q8(s);
   const int32_t limit_q8 = static_cast<int32_t>(kCalibrationStillSpreadLsb) * 256;
   return rate_q8 > limit_q8 || rate_q8 < -limit_q8;
+}
+
+// The self-test's step, on fresh samples once the bias is known; returns
+// whether its pulse drives the wheels (drive holds the command).
+bool wiring_step(bool read_ok, int32_t wheel_left, int32_t wheel_right, WheelDrive& drive) {
+  drive.left = drive.right = 0;
+  if (!g_wiring.running() || !read_ok || !g_gyro_calibration.done()) return false;
+  const int16_t rate = static_cast<int16_t>(pitch_rate_q8(g_sample) >> 8);  // a byte shift
+  drive = g_wiring.update(g_sample, rate, static_cast<int16_t>(wheel_left), static_cast<int16_t>(wheel_right));
+  if (!g_wiring.running() && g_wiring.fault() == kFaultNone) g_supervisor.forget_reported(kFaultWiringTest);
+  return g_wiring.phase() == kWiringPulseLeft || g_wiring.phase() == kWiringPulseRight;
 }
 
 uint16_t motor_channel(int16_t command, int32_t per_full_scale) {
@@ -455,13 +503,22 @@ void robot_step(uint8_t missed_ticks) {
     command = ActuatorCommand();
   }
   g_was_armed = armed;
-  const bool enabled = armed && command.enabled;
+  // The self-test runs only while disarmed (its fault keeps the robot so).
+  WheelDrive test_drive;
+  const bool testing = !armed && wiring_step(read_ok, wheel_left, wheel_right, test_drive);
+  const bool controlled = armed && command.enabled;
+  const bool enabled = controlled || testing;
   // Stopping does not wait for the next tick.
   if (!enabled) actuators_apply(0, 0, false);
   g_pending = command;
+  if (testing) {
+    g_pending.left = test_drive.left;
+    g_pending.right = test_drive.right;
+  }
   g_pending_enabled = enabled;
 
-  update_blackbox(command, armed, enabled, read_ok);
+  // The self-test's pulses are not the controller's: their end is no event to record.
+  update_blackbox(command, armed, controlled, read_ok);
   update_led(armed);
   ++g_tick;
   keep_step_end(command, armed);

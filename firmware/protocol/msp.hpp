@@ -40,6 +40,8 @@ enum MspCommand : uint8_t {
   kMspBlackboxInfo = 70,
   kMspBlackboxRead = 71,
   kMspBlackboxClear = 72,
+  // The wiring self-test (safety/wiring_check.hpp), only while disarmed.
+  kMspWiringTest = 73,
   // Ground station and flash readback (issue 17): ANALOG as MultiWii 2.3
   // numbers it; 60, free in MultiWii, carries upright's own identification.
   kMspUprightVersion = 60,

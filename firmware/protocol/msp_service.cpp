@@ -50,6 +50,7 @@ uint8_t msp_respond(const MspFrame& request, const MspTelemetry& t, MspRequests&
     }
     case kMspAccCalibration: requests.acc_calibration = true; break;
     case kMspEepromWrite: requests.eeprom_write = true; break;
+    case kMspWiringTest: requests.wiring_test = true; break;
     default: return reply_error(request, reply, capacity);
   }
   return reply_with(request, payload, length, reply, capacity);

@@ -32,6 +32,7 @@ struct MspRequests {
   MspPid pid;
   bool acc_calibration;
   bool eeprom_write;
+  bool wiring_test;
 };
 
 // Whether a SET_PID may take effect; a refused one gets an error reply and

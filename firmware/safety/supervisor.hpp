@@ -50,6 +50,11 @@ class Supervisor {
   // robot (kept until it re-arms, so a cleared fault is still visible).
   uint8_t fault_code() const { return reported_; }
   uint16_t arm_count() const { return arm_count_; }
+  // Forgets a reported code that no longer stands and never disarmed the
+  // robot: the wiring self-test's "not confirmed" once the test has passed.
+  void forget_reported(uint8_t code) {
+    if (reported_ == code) reported_ = kFaultNone;
+  }
 
  private:
   bool beyond(int16_t tilt, int16_t bound) const { return tilt > bound || tilt < -bound; }

@@ -62,6 +62,8 @@ inline int8_t wiring_sign(int32_t value, int32_t threshold) {
   return kWiringNone;
 }
 
+inline int16_t magnitude(int16_t counts) { return counts < 0 ? static_cast<int16_t>(-counts) : counts; }
+
 // The verdict from the two pulses: kFaultNone when both wheels went forward.
 // Without encoders, a motor swap cannot be seen (both wheels pitch the body
 // alike), and both wheels backward is read as the IMU turned 180 degrees
@@ -74,13 +76,13 @@ inline uint8_t wiring_verdict(const WheelReaction& left, const WheelReaction& ri
     if (left.gyro == kWiringBackward || right.gyro == kWiringBackward) return kFaultMotorReversed;
     return kFaultNone;
   }
-  const int8_t left_own = wiring_sign(left.encoder_left, encoder_min_counts);
-  const int8_t left_other = wiring_sign(left.encoder_right, encoder_min_counts);
-  const int8_t right_own = wiring_sign(right.encoder_right, encoder_min_counts);
-  const int8_t right_other = wiring_sign(right.encoder_left, encoder_min_counts);
-  if (left_own == kWiringNone && right_own == kWiringNone && left_other != kWiringNone &&
-      right_other != kWiringNone)
+  // The pulse that turned the other wheel further than its own, both times:
+  // swapped. (The other wheel turns too, less: the body it moves rolls it.)
+  if (magnitude(left.encoder_right) > magnitude(left.encoder_left) &&
+      magnitude(right.encoder_left) > magnitude(right.encoder_right))
     return kFaultMotorsSwapped;
+  const int8_t left_own = wiring_sign(left.encoder_left, encoder_min_counts);
+  const int8_t right_own = wiring_sign(right.encoder_right, encoder_min_counts);
   if (left_own == kWiringNone || right_own == kWiringNone) return kFaultWiringTest;  // a wheel did not turn
   // The encoders counted forward, the gyro saw both wheels backward: the IMU is turned.
   if (left_own == kWiringForward && right_own == kWiringForward && left.gyro == kWiringBackward &&
@@ -167,7 +169,7 @@ class WiringCheck {
 
  private:
   // Gravity's direction in the sensor: up (+z), upside down (-z), or neither.
-  enum Orientation : uint8_t { kUpright, kUpsideDown, kNeither };
+  enum Orientation : uint8_t { kNeither, kUpright, kUpsideDown };  // kNeither 0: the object starts all zero, in .bss
 
   static uint8_t orientation(const ImuSample& s) {
     const bool level = s.accel[0] <= Limits::kCrossMaxLsb && s.accel[0] >= -Limits::kCrossMaxLsb &&

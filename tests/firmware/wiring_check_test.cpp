@@ -45,6 +45,7 @@ ImuSample held(int16_t ax, int16_t ay, int16_t az) {
 struct Wiring {
   int16_t pitch_per_sample[2] = {-60, -60};   // backward: the wheel turned forward
   int16_t counts_per_sample[2] = {4, 4};      // forward
+  int16_t other_counts_per_sample = 0;        // the wheel not pulsed, rolled by the body
   bool motors_swapped = false;
 };
 
@@ -72,6 +73,7 @@ Outcome run(const Wiring& w, const ImuSample& sample = held(0, 0, kOneG), uint32
       const int wheel = w.motors_swapped ? 1 - out : out;
       pitch_rate = static_cast<int16_t>(pitch_rate + w.pitch_per_sample[wheel]);
       encoder[wheel] = static_cast<int16_t>(encoder[wheel] + w.counts_per_sample[wheel]);
+      encoder[1 - wheel] = static_cast<int16_t>(encoder[1 - wheel] + w.other_counts_per_sample);
     }
     o.samples = i + 1;
   }
@@ -158,6 +160,14 @@ TEST(WiringCheck, DcEachMiswiringHasItsCode) {
   Wiring swapped;
   swapped.motors_swapped = true;
   EXPECT_EQ(run<DcLimits>(swapped).fault, kFaultMotorsSwapped);
+  // The wheel not pulsed rolls too (PIL: a third of the pulsed one's count), less than the pulsed one.
+  swapped.other_counts_per_sample = 3;
+  EXPECT_EQ(run<DcLimits>(swapped).fault, kFaultMotorsSwapped);
+  Wiring rolling;
+  rolling.other_counts_per_sample = 3;
+  EXPECT_EQ(run<DcLimits>(rolling).fault, kFaultNone);
+  rolling.other_counts_per_sample = 4;  // as far as the pulsed one: not a swap
+  EXPECT_EQ(run<DcLimits>(rolling).fault, kFaultNone);
   Wiring reversed_left;  // motor leads reversed: the wheel, its count and the body all go the other way
   reversed_left.pitch_per_sample[0] = 60;
   reversed_left.counts_per_sample[0] = -4;

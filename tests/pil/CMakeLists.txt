@@ -13,7 +13,7 @@ add_custom_target(upright_pil_seed_firmware
 add_dependencies(upright_pil_seed_firmware upright)
 set_property(GLOBAL PROPERTY upright_pil_seed_elf ${_seed_elf})
 
-foreach(_suite firmware faults held_start drive equivalence live_tuning blackbox ground_station replay plant monitor)
+foreach(_suite firmware faults held_start drive equivalence live_tuning blackbox ground_station replay plant monitor wiring)
   add_executable(upright_pil_${_suite}_tests test_pil_${_suite}.cpp)
   add_dependencies(upright_pil_${_suite}_tests upright_pil_seed_firmware)
   target_link_libraries(upright_pil_${_suite}_tests PRIVATE upright_board upright_faults upright_spec GTest::gtest_main)
@@ -155,3 +155,11 @@ foreach(_robot seed-robot dc-encoder-robot)
             --build-dir ${CMAKE_CURRENT_BINARY_DIR}/cli/${_robot})
   set_tests_properties(pil.cli_${_robot}_balances_from_10deg PROPERTIES LABELS "pil;closed_loop" TIMEOUT 300)
 endforeach()
+
+# The wiring self-test with the board wired wrong on purpose, on both robots
+# (the DC robot's firmware is the interrupt-cycle tests').
+add_dependencies(upright_pil_wiring_tests upright_pil_dc_firmware)
+target_compile_definitions(upright_pil_wiring_tests PRIVATE
+  UPRIGHT_DC_SPEC="${PROJECT_SOURCE_DIR}/models/dc-encoder-robot.yaml"
+  UPRIGHT_DC_FIRMWARE="${CMAKE_CURRENT_BINARY_DIR}/avr/dc-encoder-robot/cmake/upright_firmware.elf")
+gtest_discover_tests(upright_pil_wiring_tests PROPERTIES LABELS "pil" TIMEOUT 120)

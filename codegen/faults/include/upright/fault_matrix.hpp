@@ -39,7 +39,9 @@ struct FaultContext {
 
 // The firmware's fault codes (firmware/safety/fault_code.hpp), as MSP STATUS reports them.
 enum FaultCode : int { kNone = 0, kAbsent = 1, kWrongId = 2, kAllZero = 3, kFrozen = 4, kAccelNorm = 5,
-                       kI2cErrors = 6, kFall = 7, kLowBattery = 8, kCalibration = 9 };
+                       kI2cErrors = 6, kFall = 7, kLowBattery = 8, kCalibration = 9, kOverrun = 10,
+                       kImuMounting = 11, kMotorsSwapped = 12, kMotorReversed = 13, kEncoderSwapped = 14,
+                       kWiringTest = 15 };
 
 // One PIL run of a case: the board's spec (the plant may differ from the
 // firmware's spec, e.g. a driver set to a lower current) and its options.
