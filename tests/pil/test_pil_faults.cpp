@@ -35,6 +35,8 @@ TEST(PilFault, GyroBiasIsCalibratedAway) { expect_case("gyro_bias"); }
 TEST(PilFault, TenfoldNoiseEitherCalibratesOrIsRefused) { expect_case("noise_x10"); }
 TEST(PilFault, PushBeyondRecoveryTripsTheFallCutoff) { expect_case("push_beyond_recovery"); }
 TEST(PilFault, OverloadLosesStepsAndTheFallCutoffDisablesTheMotors) { expect_case("overload_lost_steps"); }
+TEST(PilFault, MiswiredDirLineIsFault13AndNeverArms) { expect_case("miswired_dir_reversed"); }
+TEST(PilFault, MiswiredBothDirLinesReadAsTheImuTurned) { expect_case("miswired_both_dir_reversed"); }
 
 // `upright pil --fault all_zeros --fault-at-s 3` on the floor: the firmware
 // sees the zeros and disables the motors, the robot falls and lies on its
@@ -97,7 +99,7 @@ TEST(PilFault, APassedCaseWithoutNotesStillSaysWhatHeld) {
 
 // Every case of the seed robot's matrix has a test above.
 TEST(PilFault, EveryCaseOfTheMatrixIsTested) {
-  EXPECT_EQ(faults::fault_matrix(context().spec).size(), 13u);
+  EXPECT_EQ(faults::fault_matrix(context().spec).size(), 15u);
 }
 
 }  // namespace

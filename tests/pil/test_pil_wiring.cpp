@@ -130,22 +130,13 @@ void expect_wiring_fault(const BoardPins& pins, int code, Robot robot = Robot::s
   EXPECT_EQ(last->fault, code) << "the wiring fault must stand";
 }
 
-TEST(PilWiringTest, ReversedDirLineOfEitherWheelIsFault13) {
-  BoardPins right;
-  right.stepper.dir_level_forward[1] = 0;
-  expect_wiring_fault(right, faults::kMotorReversed);
+// The fault matrix's miswired_* cases reverse the right wheel's DIR line,
+// both, and on the DC robot swap the motors, a motor's leads and an
+// encoder's channels (codegen/faults); here the left wheel's.
+TEST(PilWiringTest, ReversedLeftDirLineIsFault13) {
   BoardPins left;
   left.stepper.dir_level_forward[0] = 0;
   expect_wiring_fault(left, faults::kMotorReversed);
-}
-
-// Both wheels pitching the body forward is what an IMU turned 180 deg about
-// z shows (its pitch axis reversed); without encoders the firmware cannot
-// tell it from both DIR lines reversed and names the single fault.
-TEST(PilWiringTest, BothDirLinesReversedReadsAsTheImuTurned) {
-  BoardPins both;
-  both.stepper.dir_level_forward = {0, 0};
-  expect_wiring_fault(both, faults::kImuMounting);
 }
 
 TEST(PilWiringTest, DcCorrectlyWiredPasses) {
@@ -156,26 +147,6 @@ TEST(PilWiringTest, DcCorrectlyWiredPasses) {
   EXPECT_LT(o.pitch_change_rad[1], -kReactionMin_rad);
   EXPECT_EQ(o.verdict, faults::kNone);
   EXPECT_FALSE(o.ever_armed);
-}
-
-TEST(PilWiringTest, DcMotorPinSetsSwappedIsFault12) {
-  BoardPins pins;
-  std::swap(pins.dc.pwm[0], pins.dc.pwm[1]);
-  std::swap(pins.dc.in1[0], pins.dc.in1[1]);
-  std::swap(pins.dc.in2[0], pins.dc.in2[1]);
-  expect_wiring_fault(pins, faults::kMotorsSwapped, Robot::dc);
-}
-
-TEST(PilWiringTest, DcMotorLeadsReversedIsFault13) {
-  BoardPins pins;  // IN1 and IN2 of the right driver exchanged: the motor runs backward
-  std::swap(pins.dc.in1[1], pins.dc.in2[1]);
-  expect_wiring_fault(pins, faults::kMotorReversed, Robot::dc);
-}
-
-TEST(PilWiringTest, DcEncoderChannelsSwappedIsFault14) {
-  BoardPins pins;
-  std::swap(pins.dc.encoder_a[0], pins.dc.encoder_b[0]);
-  expect_wiring_fault(pins, faults::kEncoderSwapped, Robot::dc);
 }
 
 }  // namespace

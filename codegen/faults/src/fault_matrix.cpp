@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <utility>
 #include <cmath>
 
 #include "upright/pil_observations.hpp"
@@ -628,6 +629,60 @@ FaultCase overload_lost_steps() {
   return fc;
 }
 
+// The board wired wrong on purpose, the wiring self-test (MSP 73,
+// firmware/safety/wiring_check.hpp) asked for during the gyro calibration
+// with the robot in the hand. The test waits for the calibration, holds
+// kRearmHoldMs, then pulses each wheel for 120 ms; the first pulse enables
+// the drivers and the board's hand lets go (Hand), so the body's reaction is
+// the plant's on the floor. Outcome: the code in STATUS from the verdict to
+// the end, never armed.
+constexpr std::uint8_t kMspWiringTest = 73;
+constexpr double kWiringRequest_s = 0.15;
+constexpr double kWiringObservation_s = 0.12;  // per wheel (firmware/app/robot.cpp, WiringLimits)
+
+double wiring_verdict_by_s(const FaultContext& c) {
+  const double boot_s = 0.1;  // the sensor's reset
+  const double calibration_s = c.constants.at("kCalibrationSamples") * step_s(c.spec);
+  return boot_s + calibration_s + c.constants.at("kRearmHoldMs") * 1e-3 + 2 * kWiringObservation_s +
+         4 * step_s(c.spec);
+}
+
+FaultCase miswired(const std::string& name, const std::string& fault, void (*wire)(BoardPins&), int code) {
+  FaultCase fc;
+  fc.name = name;
+  fc.fault = fault + ", wiring self-test (MSP 73) asked in the hand during the calibration";
+  fc.expected = fmt::format("STATUS fault {} from the verdict (calibration + kRearmHoldMs + 2 x 120 ms) on, "
+                            "never armed", code);
+  fc.setup = [wire](const FaultContext& c) {
+    PilSetup s{c.spec, PilOptions()};
+    s.options.seconds = wiring_verdict_by_s(c) + poll_allowance_s();
+    s.options.hand.hold = true;
+    s.options.stop_when_fallen = false;  // released by the first pulse, disarmed, it falls: STATUS still counts
+    wire(s.options.pins);
+    s.options.uart.push_back({kWiringRequest_s, msp_request(kMspWiringTest)});
+    poll_status(s.options, 0.05, s.options.seconds, kStatusPoll_s);
+    return std::vector<PilSetup>{s};
+  };
+  fc.evaluate = [code](const FaultContext& c, const std::vector<FaultRun>& runs, Checks& k) {
+    const PilRun& run = runs[0].pil;
+    const double verdict_by_s = wiring_verdict_by_s(c);
+    int armed = 0, after = 0, wrong = 0;
+    for (const Status& s : statuses(run)) {
+      armed += s.armed ? 1 : 0;
+      if (s.time_s < verdict_by_s) continue;
+      ++after;
+      wrong += s.fault == code ? 0 : 1;
+    }
+    k.eq("STATUS answers saying armed", armed, 0);
+    if (!k.ge("STATUS answers after the verdict", after, kPollsAfterVerdict - 1)) return;
+    k.that(fmt::format("every STATUS after the verdict names fault {}", code), wrong == 0,
+           fmt::format("{} of {} name another", wrong, after));
+    k.note(fmt::format("fault {} by {:.3f} s, never armed; drivers first on at {:.3f} s (the first pulse)", code,
+                       verdict_by_s, first_armed(run)));
+  };
+  return fc;
+}
+
 }  // namespace
 
 std::vector<FaultCase> fault_matrix(const RobotSpec& spec) {
@@ -648,7 +703,27 @@ std::vector<FaultCase> fault_matrix(const RobotSpec& spec) {
       noise_x10(),
       push_beyond_recovery(),
   };
-  if (spec.actuator.type == ActuatorType::stepper) cases.push_back(overload_lost_steps());
+  if (spec.actuator.type == ActuatorType::stepper) {
+    cases.push_back(overload_lost_steps());
+    cases.push_back(miswired("miswired_dir_reversed", "the right A4988's DIR line reversed",
+                             [](BoardPins& p) { p.stepper.dir_level_forward[1] = 0; }, kMotorReversed));
+    // Both wheels pitching the body forward is what an IMU turned 180 deg
+    // about z shows; without encoders it is named so.
+    cases.push_back(miswired("miswired_both_dir_reversed", "both A4988s' DIR lines reversed",
+                             [](BoardPins& p) { p.stepper.dir_level_forward = {0, 0}; }, kImuMounting));
+  } else {
+    cases.push_back(miswired("miswired_motors_swapped", "the left and right TB6612 pin sets (PWM, IN1, IN2) swapped",
+                             [](BoardPins& p) {
+                               std::swap(p.dc.pwm[0], p.dc.pwm[1]);
+                               std::swap(p.dc.in1[0], p.dc.in1[1]);
+                               std::swap(p.dc.in2[0], p.dc.in2[1]);
+                             },
+                             kMotorsSwapped));
+    cases.push_back(miswired("miswired_leads_reversed", "the right motor's IN1 and IN2 exchanged",
+                             [](BoardPins& p) { std::swap(p.dc.in1[1], p.dc.in2[1]); }, kMotorReversed));
+    cases.push_back(miswired("miswired_encoder_swapped", "the left encoder's A and B lines exchanged",
+                             [](BoardPins& p) { std::swap(p.dc.encoder_a[0], p.dc.encoder_b[0]); }, kEncoderSwapped));
+  }
   return cases;
 }
 
