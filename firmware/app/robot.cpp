@@ -190,7 +190,8 @@ void on_frame(void*, const MspFrame& frame) {
 // EEPROM writes take 3.4 ms per changed byte: only while disarmed, with the
 // watchdog fed between bytes.
 struct WatchedEepromStore {
-  EepromStore store = {g_eeprom.tuned_params};
+  EepromStore store;
+  explicit WatchedEepromStore(uint8_t* area = g_eeprom.tuned_params) : store{area} {}
   uint8_t read(uint16_t address) const { return store.read(address); }
   void write(uint16_t address, uint8_t value) {
     wdt_reset();
@@ -215,6 +216,9 @@ bool act_on_requests(bool armed) {
     g_requests.acc_calibration = false;
   }
   if (g_requests.wiring_test && !armed) {
+    // A test started and not passed runs again at the next boot.
+    WatchedEepromStore marker(g_eeprom.wiring_marker);
+    forget_wiring_marker(marker);
     g_wiring.start();
     g_requests.wiring_test = false;
   }
@@ -307,6 +311,22 @@ bool moving(const ImuSample& s) {
   return rate_q8 > limit_q8 || rate_q8 < -limit_q8;
 }
 
+// Passed: the step that writes the marker (8 bytes, about 27 ms) is late
+// once, disarmed; one late step is no overrun fault. Not inlined: the
+// record's writer would otherwise sit in robot_step's frame (60 B of stack).
+__attribute__((noinline)) void note_wiring_passed() {
+  g_supervisor.forget_reported(kFaultWiringTest);
+  WatchedEepromStore marker(g_eeprom.wiring_marker);
+  store_wiring_marker(marker, kConfigId);
+}
+
+// The first boot after a flash of this spec: the self-test asks to be held.
+// Not inlined, as above (into main's frame, under the whole step's).
+__attribute__((noinline)) void start_wiring_test_at_first_boot() {
+  const EepromStore marker = {g_eeprom.wiring_marker};
+  if (!wiring_marker_stored(marker, kConfigId)) g_wiring.start();
+}
+
 // The self-test's step, on fresh samples once the bias is known; returns
 // whether its pulse drives the wheels (drive holds the command).
 bool wiring_step(bool read_ok, int32_t wheel_left, int32_t wheel_right, WheelDrive& drive) {
@@ -314,7 +334,7 @@ bool wiring_step(bool read_ok, int32_t wheel_left, int32_t wheel_right, WheelDri
   if (!g_wiring.running() || !read_ok || !g_gyro_calibration.done()) return false;
   const int16_t rate = static_cast<int16_t>(pitch_rate_q8(g_sample) >> 8);  // a byte shift
   drive = g_wiring.update(g_sample, rate, static_cast<int16_t>(wheel_left), static_cast<int16_t>(wheel_right));
-  if (!g_wiring.running() && g_wiring.fault() == kFaultNone) g_supervisor.forget_reported(kFaultWiringTest);
+  if (!g_wiring.running() && g_wiring.fault() == kFaultNone) note_wiring_passed();
   return g_wiring.phase() == kWiringPulseLeft || g_wiring.phase() == kWiringPulseRight;
 }
 
@@ -448,6 +468,7 @@ void robot_init() {
   g_telemetry_fresh = true;  // the image above until the first step has ended
   g_driver_fault = mpu6050_init();
   controller_reset(0);
+  start_wiring_test_at_first_boot();
 }
 
 void robot_step(uint8_t missed_ticks) {

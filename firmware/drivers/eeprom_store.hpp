@@ -9,6 +9,7 @@
 
 #include "storage/blackbox.hpp"
 #include "storage/tuned_params.hpp"
+#include "storage/wiring_marker.hpp"
 #include "upright_firmware_config.hpp"
 
 namespace upright { namespace fw {
@@ -22,11 +23,14 @@ const uint16_t kBlackboxAddress = 0;  // in g_eeprom.blackbox
 struct EepromAreas {
   uint8_t tuned_params[kTunedParamsAddress + record_size(kTunedParamsBytes)];
   uint8_t blackbox[blackbox_area_bytes(kBlackboxCapacity)];
+  // Last, so that the PIL board finds it at the end of g_eeprom's symbol
+  // (models/board: WiringMarker), whatever the blackbox's size.
+  uint8_t wiring_marker[kWiringMarkerBytes];
 };
 extern EepromAreas g_eeprom EEMEM;
 
 struct EepromStore {
-  uint8_t* area;  // g_eeprom.tuned_params or g_eeprom.blackbox
+  uint8_t* area;  // g_eeprom.tuned_params, .blackbox or .wiring_marker
   uint8_t read(uint16_t address) const { return eeprom_read_byte(area + address); }
   // Writes only bytes that change: EEPROM cells wear out after 100,000 writes.
   void write(uint16_t address, uint8_t value) { eeprom_update_byte(area + address, value); }

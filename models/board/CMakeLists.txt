@@ -10,8 +10,10 @@ add_library(upright_board
   src/function_profiler.cpp
   src/controller_tracer.cpp
   src/pil_board.cpp
-  src/controller_harness.cpp)
-target_include_directories(upright_board PUBLIC include PRIVATE src)
+  src/controller_harness.cpp
+  # The wiring self-test's pass marker is the firmware's record (storage/).
+  ${PROJECT_SOURCE_DIR}/firmware/storage/crc16.cpp)
+target_include_directories(upright_board PUBLIC include PRIVATE src ${PROJECT_SOURCE_DIR}/firmware)
 target_link_libraries(upright_board PUBLIC upright_plant upright_sensors upright_spec PRIVATE upright_simavr)
 # simavr's headers use zero-length arrays and C designators.
 target_compile_options(upright_board PRIVATE -Wno-pedantic)

@@ -38,7 +38,8 @@ TEST_P(FirmwareBuild, MeetsTheMemoryBudgets) {
   EXPECT_GE(blackbox_ram, 50 * 12) << r.output;
   EXPECT_LE(blackbox_ram, 50 * 12 + 64) << r.output;
   EXPECT_EQ(blackbox_eeprom, 24 + 600 + 3 * 8) << r.output;
-  EXPECT_EQ(eeprom, 44 + blackbox_eeprom) << r.output;  // the tuned-parameter record: header 6 + 36 + CRC 2
+  // The tuned-parameter record (header 6 + 36 + CRC 2) and the wiring self-test's pass marker (an empty record: 6 + 2).
+  EXPECT_EQ(eeprom, 44 + blackbox_eeprom + 8) << r.output;
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSpecs, FirmwareBuild, ::testing::Values("seed-robot", "dc-encoder-robot"));

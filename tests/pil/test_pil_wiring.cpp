@@ -26,26 +26,41 @@ struct WiringRun {
 
 enum class Robot { seed, dc };
 
-WiringRun run_wiring_test(const BoardPins& pins, Robot robot = Robot::seed) {
+// How the self-test is started: by MSP 73 (the EEPROM carries the pass
+// marker, as for any robot tested once), or unasked at the first boot.
+enum class Start { on_request, at_first_boot };
+
+PilOptions wiring_options(const BoardPins& pins, Start start) {
   PilOptions o;
   o.seconds = kSeconds;
   o.hand.hold = true;
   o.pins = pins;
   o.stop_when_fallen = false;  // disarmed after the test, the released robot falls; the STATUS after it counts
-  o.uart.push_back({kRequestAt_s, msp_request(kMspWiringTest)});
-  poll_status(o, 0.05, kSeconds, 0.02);
-  WiringRun w;
-  if (robot == Robot::seed) {
-    w.pil = run_pil(seed_spec(), seed_firmware(), o);
+  if (start == Start::on_request) {
+    o.uart.push_back({kRequestAt_s, msp_request(kMspWiringTest)});
   } else {
-    w.pil = run_pil(load_spec(UPRIGHT_DC_SPEC), UPRIGHT_DC_FIRMWARE, o);
+    o.wiring_marker = WiringMarker::absent;
   }
+  poll_status(o, 0.05, kSeconds, 0.02);
+  return o;
+}
+
+// The pulses: the drivers on after the reset state (never armed here).
+WiringRun with_pulses(const PilRun& run) {
+  WiringRun w;
+  w.pil = run;
   for (const PilSample& s : w.pil.trajectory) {
     if (s.avr_time_s < faults::kResetState_s || !s.drivers_enabled) continue;
     if (w.first_pulse_s < 0) w.first_pulse_s = s.avr_time_s;
     w.last_drive_s = s.avr_time_s;
   }
   return w;
+}
+
+WiringRun run_wiring_test(const BoardPins& pins, Robot robot = Robot::seed) {
+  const PilOptions o = wiring_options(pins, Start::on_request);
+  if (robot == Robot::seed) return with_pulses(run_pil(seed_spec(), seed_firmware(), o));
+  return with_pulses(run_pil(load_spec(UPRIGHT_DC_SPEC), UPRIGHT_DC_FIRMWARE, o));
 }
 
 // What the run showed: the body's pitch change over each wheel's observation
@@ -147,6 +162,40 @@ TEST(PilWiringTest, DcCorrectlyWiredPasses) {
   EXPECT_LT(o.pitch_change_rad[1], -kReactionMin_rad);
   EXPECT_EQ(o.verdict, faults::kNone);
   EXPECT_FALSE(o.ever_armed);
+}
+
+// The first boot after a flash (the EEPROM without the pass marker): the
+// self-test runs unasked, passes, stores the marker; after a power cycle
+// with that EEPROM the robot arms in the hand as any other start.
+TEST(PilWiringTest, FirstBootRunsTheSelfTestOnceAndThePassIsRemembered) {
+  PilBoard first(seed_spec(), seed_firmware(), wiring_options(BoardPins(), Start::at_first_boot));
+  first.run_until(kSeconds);
+  const WiringRun w = with_pulses(first.record());
+  const WiringOutcome outcome = observe(w);
+  ASSERT_GT(w.first_pulse_s, 0) << "the first boot ran no self-test";
+  EXPECT_EQ(outcome.verdict, faults::kNone);
+  EXPECT_FALSE(outcome.ever_armed);
+
+  PilOptions again;
+  again.seconds = 2.0;
+  again.hand.hold = true;
+  again.eeprom_image = first.eeprom_image();
+  poll_status(again, 0.05, again.seconds, 0.02);
+  const PilRun second = run_pil(seed_spec(), seed_firmware(), again);
+  EXPECT_GT(second.released_at_s, 0) << "the second boot did not arm in the hand";
+  EXPECT_LT(second.released_at_s, faults::arming_deadline_s(
+                                       seed_spec(), faults::FirmwareConstants::from_header(UPRIGHT_SEED_FIRMWARE_CONFIG)));
+  std::printf("second boot armed at %.3f s\n", second.released_at_s);
+}
+
+TEST(PilWiringTest, FirstBootMiswiredStandsAtItsFaultAndNeverArms) {
+  BoardPins pins;
+  pins.stepper.dir_level_forward[1] = 0;
+  const PilRun run = run_pil(seed_spec(), seed_firmware(), wiring_options(pins, Start::at_first_boot));
+  const auto last = status_before(run, run.simulated_s);
+  ASSERT_TRUE(last.has_value());
+  EXPECT_EQ(last->fault, faults::kMotorReversed);
+  for (const Status& s : statuses(run)) EXPECT_FALSE(s.armed) << "armed at " << s.time_s;
 }
 
 }  // namespace

@@ -163,8 +163,8 @@ void check_firmware_budgets(const FirmwareBuild& b, std::ostream& out) {
            fmt::format("worst (main {} B: {} ...; interrupt {} B: {}); {} B headroom", s.main_bytes, path,
                        s.interrupt_bytes, s.worst_interrupt, stack_limit - s.worst_bytes)},
           {"EEPROM", b.sizes.eeprom, b.eeprom_limit, 0,
-           fmt::format("(tuned-parameter record at 0, {} B; blackbox {} B)", b.sizes.eeprom - b.blackbox_eeprom,
-                       b.blackbox_eeprom)},
+           fmt::format("(tuned-parameter record at 0 and the wiring self-test's marker at the end, {} B; blackbox {} B)",
+                       b.sizes.eeprom - b.blackbox_eeprom, b.blackbox_eeprom)},
       },
       out);
   out << fmt::format("  blackbox RAM {} B, EEPROM {} B  (0.5 s ring and its state; its records in EEPROM)\n",

@@ -1,3 +1,4 @@
+#include "upright/config_id.hpp"
 #include "upright/firmware_config.hpp"
 
 #include <fmt/format.h>
@@ -246,10 +247,7 @@ std::array<bool, 3> a4988_microstep_pins(int microsteps) {
   throw FirmwareConfigError(fmt::format("actuator.driver.microsteps {}: the A4988 offers 1, 2, 4, 8, 16", microsteps));
 }
 
-unsigned config_id(const RobotSpec& spec) {
-  if (spec.source_sha256.size() < 4) return 0;
-  return static_cast<unsigned>(std::stoul(spec.source_sha256.substr(0, 4), nullptr, 16));
-}
+unsigned config_id(const RobotSpec& spec) { return spec_config_id(spec); }
 
 std::string render_firmware_config(const RobotSpec& spec, const std::string& templates_dir,
                                    const std::string& tool_version) {

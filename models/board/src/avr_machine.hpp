@@ -48,6 +48,8 @@ class AvrMachine {
   std::uint8_t data(std::uint16_t address) const { return avr_->data[address]; }
   // The whole EEPROM as it is now (1,024 bytes on the ATmega328P).
   std::vector<std::uint8_t> eeprom() const;
+  // Replaces the whole EEPROM (its size exactly).
+  void set_eeprom(const std::vector<std::uint8_t>& image);
   // Cycles the core spent asleep so far (SLEEP until an interrupt): the
   // time the firmware left free; the rest is its CPU load.
   std::uint64_t sleep_cycles() const { return sleep_cycles_; }
@@ -63,7 +65,6 @@ class AvrMachine {
 
  private:
   void no_level_poll();
-  void set_eeprom(const std::vector<std::uint8_t>& image);
 
   avr_t* avr_ = nullptr;
   double clock_hz_ = 0;

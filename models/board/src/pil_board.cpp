@@ -23,6 +23,8 @@
 #include "controller_tracer.hpp"
 #include "function_profiler.hpp"
 #include "virtual_parts.hpp"
+#include "storage/wiring_marker.hpp"
+#include "upright/config_id.hpp"
 
 namespace upright {
 
@@ -126,6 +128,28 @@ PlantOptions plant_options(const RobotSpec& spec, const PlantOptions& options) {
   return stepper && options.mount == Mount::floor ? pulse_driven(options) : options;
 }
 
+// The EEPROM as storage/record.hpp's byte store, from an area's start.
+struct EepromImageStore {
+  std::vector<std::uint8_t>& image;
+  std::size_t area;
+  std::uint8_t read(std::uint16_t address) const { return image.at(area + address); }
+  void write(std::uint16_t address, std::uint8_t value) { image.at(area + address) = value; }
+};
+
+// The firmware keeps the marker as the last member of g_eeprom
+// (firmware/drivers/eeprom_store.hpp); an ELF without that symbol (a
+// bootloader, an older firmware) is left as it is.
+void put_wiring_marker(AvrMachine& machine, const RobotSpec& spec, const std::string& elf_path) {
+  constexpr std::uint32_t kEepromSpace = 0x810000;  // avr-gcc's address of EEPROM byte 0
+  for (const board::ElfSymbol& s : board::read_elf_objects(elf_path)) {
+    if (s.name != "upright::fw::g_eeprom" || s.address < kEepromSpace) continue;
+    std::vector<std::uint8_t> image = machine.eeprom();
+    EepromImageStore store{image, s.address - kEepromSpace + s.size - fw::kWiringMarkerBytes};
+    fw::store_wiring_marker(store, static_cast<std::uint16_t>(spec_config_id(spec)));
+    machine.set_eeprom(image);
+  }
+}
+
 }  // namespace
 
 PilBoard::Impl::Impl(const RobotSpec& spec, const std::string& elf_path, const PilOptions& options)
@@ -137,6 +161,8 @@ PilBoard::Impl::Impl(const RobotSpec& spec, const std::string& elf_path, const P
   if (!(options_.lockstep_period_s > 0) || options_.lockstep_period_s > 1e-3)
     throw std::invalid_argument("PIL board: the lock-step period must be in (0, 1 ms]");
   window_cycles_ = static_cast<std::uint64_t>(std::llround(options_.lockstep_period_s * spec.mcu.clock_hz));
+  if (options_.eeprom_image.empty() && options_.wiring_marker == WiringMarker::stored)
+    put_wiring_marker(machine_, spec, elf_path);
 
   PlantPoint start;
   start.tilt_rad = options_.initial_tilt_rad;

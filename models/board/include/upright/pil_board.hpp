@@ -89,6 +89,13 @@ struct Hand {
   double release_at_s = 1e9;          // at the latest
 };
 
+// The wiring self-test's pass marker (firmware/storage/wiring_marker.hpp)
+// when PilOptions::eeprom_image is empty.
+enum class WiringMarker {
+  stored,  // the ELF's .eeprom with the marker for this spec: a robot whose wiring was tested once
+  absent,  // the ELF's .eeprom alone: the first boot after a flash, the self-test runs
+};
+
 // How the board's AVR clock relates to the wall clock.
 enum class Pacing {
   as_fast_as_possible,  // tests, campaigns
@@ -130,6 +137,7 @@ struct PilOptions {
   // The EEPROM at power-on: empty, the ELF's .eeprom section (a fresh
   // flash); else a previous board's eeprom_image() (a power cycle).
   std::vector<std::uint8_t> eeprom_image;
+  WiringMarker wiring_marker = WiringMarker::stored;
   // Firmware functions to time exactly (demangled names without arguments,
   // e.g. "seed_robot::step", "__vector_11"); see FunctionProfile.
   std::vector<std::string> profile_functions;
