@@ -35,6 +35,8 @@ TEST(PilFault, GyroBiasIsCalibratedAway) { expect_case("gyro_bias"); }
 TEST(PilFault, TenfoldNoiseEitherCalibratesOrIsRefused) { expect_case("noise_x10"); }
 TEST(PilFault, PushBeyondRecoveryTripsTheFallCutoff) { expect_case("push_beyond_recovery"); }
 TEST(PilFault, OverloadLosesStepsAndTheFallCutoffDisablesTheMotors) { expect_case("overload_lost_steps"); }
+TEST(PilFault, MiswiredImuUpsideDownIsFault11) { expect_case("miswired_imu_upside_down"); }
+TEST(PilFault, MiswiredImuRotatedAboutZIsFault11) { expect_case("miswired_imu_rotated"); }
 TEST(PilFault, MiswiredDirLineIsFault13AndNeverArms) { expect_case("miswired_dir_reversed"); }
 TEST(PilFault, MiswiredBothDirLinesReadAsTheImuTurned) { expect_case("miswired_both_dir_reversed"); }
 
@@ -99,7 +101,7 @@ TEST(PilFault, APassedCaseWithoutNotesStillSaysWhatHeld) {
 
 // Every case of the seed robot's matrix has a test above.
 TEST(PilFault, EveryCaseOfTheMatrixIsTested) {
-  EXPECT_EQ(faults::fault_matrix(context().spec).size(), 15u);
+  EXPECT_EQ(faults::fault_matrix(context().spec).size(), 17u);
 }
 
 }  // namespace

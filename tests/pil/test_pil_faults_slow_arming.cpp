@@ -55,12 +55,14 @@ TEST(PilFaultSlowArming, LowBatteryDisablesTheMotors) { expect_case("low_battery
 TEST(PilFaultSlowArming, GyroBiasIsCalibratedAway) { expect_case("gyro_bias"); }
 TEST(PilFaultSlowArming, TenfoldNoiseEitherCalibratesOrIsRefused) { expect_case("noise_x10"); }
 TEST(PilFaultSlowArming, PushBeyondRecoveryTripsTheFallCutoff) { expect_case("push_beyond_recovery"); }
+TEST(PilFaultSlowArming, MiswiredImuUpsideDownIsFault11) { expect_case("miswired_imu_upside_down"); }
+TEST(PilFaultSlowArming, MiswiredImuRotatedAboutZIsFault11) { expect_case("miswired_imu_rotated"); }
 TEST(PilFaultSlowArming, MiswiredMotorsSwappedIsFault12) { expect_case("miswired_motors_swapped"); }
 TEST(PilFaultSlowArming, MiswiredLeadsReversedIsFault13) { expect_case("miswired_leads_reversed"); }
 TEST(PilFaultSlowArming, MiswiredEncoderSwappedIsFault14) { expect_case("miswired_encoder_swapped"); }
 
 // A DC robot's matrix has no overload case nor the stepper's miswirings; every other case has a test above.
-TEST(PilFaultSlowArming, EveryCaseOfTheMatrixIsTested) { EXPECT_EQ(faults::fault_matrix(slow().spec).size(), 15u); }
+TEST(PilFaultSlowArming, EveryCaseOfTheMatrixIsTested) { EXPECT_EQ(faults::fault_matrix(slow().spec).size(), 17u); }
 
 }  // namespace
 }  // namespace upright::test

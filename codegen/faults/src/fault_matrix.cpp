@@ -702,6 +702,10 @@ std::vector<FaultCase> fault_matrix(const RobotSpec& spec) {
       gyro_bias(),
       noise_x10(),
       push_beyond_recovery(),
+      miswired("miswired_imu_upside_down", "the MPU6050 board fitted upside down (rotated 180 deg about x)",
+               [](BoardPins& p) { p.imu_mounting = ImuMounting::upside_down; }, kImuMounting),
+      miswired("miswired_imu_rotated", "the MPU6050 board fitted rotated 180 deg about z (the pitch axis reversed)",
+               [](BoardPins& p) { p.imu_mounting = ImuMounting::rotated_180_about_z; }, kImuMounting),
   };
   if (spec.actuator.type == ActuatorType::stepper) {
     cases.push_back(overload_lost_steps());

@@ -54,7 +54,8 @@ class PilBoard::Impl {
   AvrMachine machine_;
   Plant plant_;
   Mpu6050 chip_;
-  ImuKinematics truth_;
+  ImuKinematics truth_;  // as the chip senses it: the plant's, through the mounting (BoardPins)
+  ImuKinematics sensed_truth() const { return mounted(plant_.imu_kinematics(), options_.pins.imu_mounting); }
   std::unique_ptr<board::TwiMpu6050> twi_;
   std::unique_ptr<board::StepperPinDecoder> stepper_;
   std::unique_ptr<board::DcPinDecoder> dc_;
@@ -168,8 +169,8 @@ PilBoard::Impl::Impl(const RobotSpec& spec, const std::string& elf_path, const P
   start.tilt_rad = options_.initial_tilt_rad;
   plant_.reset(start);
   held_ = options_.hand.hold;
-  held_truth_ = held_still(options_.initial_tilt_rad);
-  truth_ = held_ ? held_truth_ : plant_.imu_kinematics();
+  held_truth_ = mounted(held_still(options_.initial_tilt_rad), options_.pins.imu_mounting);
+  truth_ = held_ ? held_truth_ : sensed_truth();
   if (held_) record_.released_at_s = -1;
   chip_.advance_to(0, truth_);
 
@@ -274,7 +275,7 @@ void PilBoard::Impl::run_window() {
     release(let_go);
   }
   const StepResult step = step_plant(end_s);
-  truth_ = plant_.imu_kinematics();
+  truth_ = sensed_truth();
   twi_->advance_to(end_s, truth_);
   if (dc_)
     for (int w = 0; w < 2; ++w) encoders_[w]->emit_towards(plant_.encoder_counts(w), window_cycles_);
@@ -374,7 +375,7 @@ void PilBoard::Impl::release(double at_s) {
   if (stepper_) {
     step_offset_ = stepper_->switched_on() ? stepper_->last_switch_on().positions : stepper_->positions();
   }
-  truth_ = plant_.imu_kinematics();
+  truth_ = sensed_truth();
 }
 
 void PilBoard::Impl::record_sample() {

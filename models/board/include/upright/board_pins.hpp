@@ -12,6 +12,8 @@
 
 #include <array>
 
+#include "upright/mpu6050.hpp"
+
 namespace upright {
 
 // A port pin of the ATmega328P: port 'B', 'C' or 'D', bit 0..7.
@@ -46,6 +48,7 @@ struct BoardPins {
   AvrPin debug{'D', 7};        // optional; {} disconnects it
   AvrPin sda{'C', 4};          // held low by the bus fault
   int battery_adc_channel = 0; // A0, behind the spec's divider
+  ImuMounting imu_mounting = ImuMounting::as_specified;  // the MPU6050 board as fitted
 };
 
 }  // namespace upright

@@ -164,6 +164,28 @@ struct ImuKinematics {
   double die_temperature_C = 25;
 };
 
+// How the chip sits on the robot: as the spec says (sensor frame = body
+// frame: x forward, y left, z up), or built in wrong (the wiring self-test's cases).
+enum class ImuMounting {
+  as_specified,
+  rotated_180_about_z,  // x backward, y right: the pitch rate's sign reversed
+  upside_down,          // rotated 180 deg about x: y right, z down
+};
+
+// The body-frame truth as a chip mounted so senses it.
+inline ImuKinematics mounted(const ImuKinematics& body, ImuMounting mounting) {
+  ImuKinematics sensed = body;
+  const auto turn = [&](int a, int b) {
+    sensed.specific_force_m_s2[a] = -body.specific_force_m_s2[a];
+    sensed.specific_force_m_s2[b] = -body.specific_force_m_s2[b];
+    sensed.angular_rate_rad_s[a] = -body.angular_rate_rad_s[a];
+    sensed.angular_rate_rad_s[b] = -body.angular_rate_rad_s[b];
+  };
+  if (mounting == ImuMounting::rotated_180_about_z) turn(0, 1);
+  if (mounting == ImuMounting::upside_down) turn(1, 2);
+  return sensed;
+}
+
 // Properties of one chip (not settable over I2C).
 struct Mpu6050Params {
   int i2c_address = 0x68;  // 7-bit; 0x69 with AD0 high (WHO_AM_I stays 0x68)
