@@ -29,6 +29,13 @@ constexpr Entry kFaults[] = {
     {fw::kFaultLowBattery, "low_battery", "the battery is below the cut-off"},
     {fw::kFaultCalibration, "calibration", "the robot moved during the gyro-bias calibration"},
     {fw::kFaultOverrun, "overrun", "the control step repeatedly missed its deadline"},
+    {fw::kFaultImuMounting, "imu_mounting",
+     "wiring self-test: the IMU is mounted upside down or turned about z (or, on a stepper, both DIR lines reversed)"},
+    {fw::kFaultMotorsSwapped, "motors_swapped", "wiring self-test: the left and right motors are swapped"},
+    {fw::kFaultMotorReversed, "motor_reversed", "wiring self-test: a motor turns backward (its DIR line or leads reversed)"},
+    {fw::kFaultEncoderSwapped, "encoder_swapped", "wiring self-test: an encoder's A and B channels are swapped"},
+    {fw::kFaultWiringTest, "wiring_test",
+     "the wiring self-test runs (hold the robot upright) or could not decide (no reaction)"},
 };
 static_assert(std::size(kFaults) == fw::kFaultCodeCount, "a fault code of the firmware has no words here");
 
