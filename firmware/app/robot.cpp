@@ -116,7 +116,7 @@ struct WiringLimits {
   static constexpr int16_t kPulseCommand = static_cast<int16_t>(kPwmResolutionCounts / 4);
   static constexpr WiringFeedback kFeedback = kWiringGyroAndEncoders;
 #else
-  static constexpr int16_t kPulseCommand = static_cast<int16_t>(200 * kMicrosteps);  // 1 rev/s of a 200-step motor
+  static constexpr int16_t kPulseCommand = kWiringPulseStepRateHz;
   static constexpr WiringFeedback kFeedback = kWiringGyroOnly;
 #endif
   // 0.04 deg as a sum of pitch-rate samples: deg x LSB/(deg/s) x samples/s.

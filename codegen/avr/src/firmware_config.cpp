@@ -75,6 +75,10 @@ void set_stepper(data& d, const RobotSpec& spec) {
                                           "ticks per step", drv.max_step_rate_hz));
   data s;
   s.set("microsteps", std::to_string(drv.microsteps));
+  // One wheel turn a second, or the driver's limit: the wiring self-test's pulse.
+  s.set("wiring_pulse_step_rate_hz",
+        std::to_string(std::min<long>(std::lround(spec.actuator.stepper.full_steps_per_rev * drv.microsteps),
+                                      std::lround(drv.max_step_rate_hz / 4))));
   s.set("ms1", flag(ms[0]));
   s.set("ms2", flag(ms[1]));
   s.set("ms3", flag(ms[2]));
