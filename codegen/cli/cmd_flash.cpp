@@ -25,7 +25,7 @@
 #include "commands.hpp"
 #include "project_paths.hpp"
 #include "upright/firmware_build.hpp"
-#include "upright/firmware_identity.hpp"
+#include "upright/flash_readback.hpp"
 #include "upright/run_command.hpp"
 #include "upright/spec_loader.hpp"
 #include "upright/verification_stamp.hpp"
@@ -95,7 +95,7 @@ void run_flash(const FlashOptions& o) {
                               "2 KB ATmegaBOOT bootloader, 115200 for optiboot) and that nothing else holds the port",
                               r.status, 57600)};
   std::cout << "upright flash: " << spec.name << " written and verified on " << o.port << "\n" << std::flush;
-  avr::confirm_flashed_firmware(spec, o.port, UPRIGHT_VERSION, o.readback_timeout_s, std::cout);
+  groundstation::confirm_flashed_firmware(spec, o.port, UPRIGHT_VERSION, o.readback_timeout_s, std::cout);
 }
 
 }  // namespace

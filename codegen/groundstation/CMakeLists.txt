@@ -9,6 +9,7 @@
 # with the report's SVG plots.
 add_library(upright_groundstation
   src/msp_client.cpp
+  src/flash_readback.cpp
   src/blackbox_record.cpp
   src/blackbox_download.cpp
   src/fault_names.cpp
@@ -17,7 +18,7 @@ add_library(upright_groundstation
   ${PROJECT_SOURCE_DIR}/firmware/protocol/msp_messages.cpp)
 target_include_directories(upright_groundstation PUBLIC include PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
 target_link_libraries(upright_groundstation PUBLIC upright_spec upright_board upright_controller
-  PRIVATE upright_avr_build upright_report upright_mustache fmt::fmt)
+  PUBLIC upright_avr_build PRIVATE upright_report upright_mustache fmt::fmt)
 target_compile_definitions(upright_groundstation PRIVATE
   UPRIGHT_MONITOR_TEMPLATE="${CMAKE_CURRENT_SOURCE_DIR}/templates/monitor.html.mustache"
   UPRIGHT_TOOL_VERSION="${PROJECT_VERSION}")
