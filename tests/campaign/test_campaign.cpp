@@ -135,18 +135,22 @@ TEST(Campaign, AKilledCampaignResumesToWhatAnUninterruptedOneGives) {
   for (int id = 0; id < runs; ++id) EXPECT_EQ(without_cpu_time(killed, id), without_cpu_time(whole, id)) << id;
 }
 
-TEST(Campaign, GnuParallelGivesTheLocalPoolsResults) {
-  const int runs = 6;
-  const fs::path local = scratch("local"), parallel = scratch("parallel");
+// Runs `runs` runs on `engine` and on the local pool; every file the same.
+void expect_the_local_pools_results(CampaignEngine engine, const std::string& name, int runs, int jobs) {
+  const fs::path local = scratch(name + "-local"), other = scratch(name);
   const CampaignSummary a = run_campaign(options(local, runs, 2));
-  CampaignOptions o = options(parallel, runs, 2);
-  o.engine = CampaignEngine::parallel;
+  CampaignOptions o = options(other, runs, jobs);
+  o.engine = engine;
   const CampaignSummary b = run_campaign(o);
   EXPECT_EQ(b.runs, a.runs);
   EXPECT_EQ(b.passed, a.passed);
   EXPECT_EQ(b.crashed, 0u);
-  for (int id = 0; id < runs; ++id) EXPECT_EQ(without_cpu_time(parallel, id), without_cpu_time(local, id)) << id;
-  EXPECT_TRUE(fs::exists(parallel / "parallel.log"));
+  for (int id = 0; id < runs; ++id) EXPECT_EQ(without_cpu_time(other, id), without_cpu_time(local, id)) << id;
+}
+
+TEST(Campaign, GnuParallelGivesTheLocalPoolsResults) {
+  expect_the_local_pools_results(CampaignEngine::parallel, "parallel", 6, 2);
+  EXPECT_TRUE(fs::exists(fs::temp_directory_path() / "upright-campaign-test" / "parallel" / "parallel.log"));
 }
 
 // A single-node Slurm of the test's own (REFERENCES.md's configuration):
@@ -195,17 +199,8 @@ TEST(Campaign, ASlurmJobArrayGivesTheLocalPoolsResults) {
   if (geteuid() != 0) GTEST_SKIP() << "a single-node Slurm runs as root";
   const SlurmCluster cluster;
   ASSERT_TRUE(cluster.idle()) << "the test's Slurm node did not come up";
-  const int runs = 5;
-  const fs::path local = scratch("slurm-local"), slurm = scratch("slurm-array");
-  const CampaignSummary a = run_campaign(options(local, runs, 2));
-  CampaignOptions o = options(slurm, runs, 3);
-  o.engine = CampaignEngine::slurm;
-  const CampaignSummary b = run_campaign(o);
-  EXPECT_EQ(b.runs, a.runs);
-  EXPECT_EQ(b.passed, a.passed);
-  EXPECT_EQ(b.crashed, 0u);
-  for (int id = 0; id < runs; ++id) EXPECT_EQ(without_cpu_time(slurm, id), without_cpu_time(local, id)) << id;
-  EXPECT_TRUE(fs::exists(slurm / "campaign.sbatch"));
+  expect_the_local_pools_results(CampaignEngine::slurm, "slurm-array", 5, 3);
+  EXPECT_TRUE(fs::exists(fs::temp_directory_path() / "upright-campaign-test" / "slurm-array" / "campaign.sbatch"));
 }
 
 // PIL: the seed's firmware on the drawn robots, held at the tilt until it

@@ -23,13 +23,7 @@ std::optional<avr::FirmwareIdentity> read_firmware_identity(const std::string& p
     }
     fw::MspUprightVersion v;
     if (reply.error || !fw::msp_parse(reply.payload.data(), static_cast<std::uint8_t>(reply.payload.size()), v)) continue;
-    avr::FirmwareIdentity id;
-    id.major = v.major;
-    id.minor = v.minor;
-    id.patch = v.patch;
-    id.config_id = v.config_id;
-    id.spec_sha32 = v.spec_sha32;
-    return id;
+    return avr::FirmwareIdentity{v.major, v.minor, v.patch, v.config_id, v.spec_sha32};
   }
   return std::nullopt;
 }
