@@ -81,19 +81,19 @@ void print_progress(const CampaignOptions& o, int done, int total, Clock::time_p
 
 // The runs to do: all, or with --resume those without a result.
 std::vector<int> runs_to_do(const CampaignOptions& o) {
-  std::vector<int> todo;
+  std::vector<int> to_run;
   for (int id = 0; id < o.runs; ++id) {
     if (o.resume && read_result(o.out_dir, id)) continue;
     std::filesystem::remove(result_path(o.out_dir, id));
-    todo.push_back(id);
+    to_run.push_back(id);
   }
-  return todo;
+  return to_run;
 }
 
 // One worker command a line, shell-quoted (DIR/jobs.txt).
-std::filesystem::path write_job_list(const CampaignOptions& o, const std::vector<int>& todo) {
+std::filesystem::path write_job_list(const CampaignOptions& o, const std::vector<int>& to_run) {
   std::string jobs;
-  for (int id : todo) {
+  for (int id : to_run) {
     std::string line;
     for (const std::string& a : run_arguments(o, id)) line += (line.empty() ? "" : " ") + shell_quoted(a);
     jobs += line + "\n";
@@ -109,18 +109,18 @@ int wait_for(pid_t pid) {
   return status;
 }
 
-void record_missing_as_crashed(const CampaignOptions& o, const std::vector<int>& todo, const std::string& how) {
-  for (int id : todo)
+void record_missing_as_crashed(const CampaignOptions& o, const std::vector<int>& to_run, const std::string& how) {
+  for (int id : to_run)
     if (!read_result(o.out_dir, id)) record_crash(o, id, how);
 }
 
 // A Slurm job array of min(jobs, runs) tasks; task i runs the job list's
 // lines i, i + tasks, ... one after the other. sbatch --wait returns when
 // the array has ended; its tasks' output is DIR/slurm-<job>_<task>.out.
-void run_on_slurm(const CampaignOptions& o, const std::vector<int>& todo) {
-  if (todo.empty()) return;
-  const std::filesystem::path jobs = write_job_list(o, todo);
-  const int tasks = std::max(1, std::min(o.jobs, static_cast<int>(todo.size())));
+void run_on_slurm(const CampaignOptions& o, const std::vector<int>& to_run) {
+  if (to_run.empty()) return;
+  const std::filesystem::path jobs = write_job_list(o, to_run);
+  const int tasks = std::max(1, std::min(o.jobs, static_cast<int>(to_run.size())));
   const std::string script = fmt::format(
       "#!/bin/bash\n#SBATCH --job-name=upright-campaign\n#SBATCH --array=0-{}\n#SBATCH --cpus-per-task=1\n"
       "#SBATCH --output={}/slurm-%A_%a.out\n"
@@ -129,33 +129,33 @@ void run_on_slurm(const CampaignOptions& o, const std::vector<int>& todo) {
   const std::filesystem::path path = o.out_dir / "campaign.sbatch";
   write_file_atomically(path.string(), script);
   const int status = wait_for(spawn({"sbatch", "--wait", "--quiet", path.string()}, true));
-  record_missing_as_crashed(o, todo,
+  record_missing_as_crashed(o, to_run,
                             fmt::format("the Slurm task ended without a result (sbatch exit status {}; "
                                         "DIR/slurm-*.out)", WIFEXITED(status) ? WEXITSTATUS(status) : -1));
 }
 
 // GNU parallel over the job list; its own log (DIR/parallel.log) says how
 // each ended.
-void run_on_gnu_parallel(const CampaignOptions& o, const std::vector<int>& todo) {
-  if (todo.empty()) return;
-  write_job_list(o, todo);
+void run_on_gnu_parallel(const CampaignOptions& o, const std::vector<int>& to_run) {
+  if (to_run.empty()) return;
+  write_job_list(o, to_run);
   std::vector<std::string> args = {"parallel", "--will-cite", "--jobs", std::to_string(std::max(1, o.jobs)), "--joblog",
                                    (o.out_dir / "parallel.log").string(), "--timeout", fmt::format("{:.0f}", o.run_timeout_s),
                                    "--arg-file", (o.out_dir / "jobs.txt").string()};
   if (!o.ssh_login.empty()) args.insert(args.begin() + 1, {"--sshlogin", o.ssh_login});
   if (o.progress) args.insert(args.begin() + 1, "--bar");
   wait_for(spawn(args, true));
-  record_missing_as_crashed(o, todo, "GNU parallel's job ended without a result (DIR/parallel.log)");
+  record_missing_as_crashed(o, to_run, "GNU parallel's job ended without a result (DIR/parallel.log)");
 }
 
-void run_on_local_pool(const CampaignOptions& o, const std::vector<int>& todo) {
+void run_on_local_pool(const CampaignOptions& o, const std::vector<int>& to_run) {
   std::map<pid_t, Child> running;
   const Clock::time_point started = Clock::now();
   std::size_t next = 0;
   int done = 0;
-  while (next < todo.size() || !running.empty()) {
-    while (next < todo.size() && static_cast<int>(running.size()) < std::max(1, o.jobs)) {
-      const int id = todo[next++];
+  while (next < to_run.size() || !running.empty()) {
+    while (next < to_run.size() && static_cast<int>(running.size()) < std::max(1, o.jobs)) {
+      const int id = to_run[next++];
       running[spawn(run_arguments(o, id), true)] = {id, Clock::now()};
     }
     int status = 0;
@@ -164,7 +164,7 @@ void run_on_local_pool(const CampaignOptions& o, const std::vector<int>& todo) {
       const Child child = running.at(pid);
       running.erase(pid);
       if (!read_result(o.out_dir, child.id)) record_crash(o, child.id, how_it_ended(status));
-      print_progress(o, ++done, static_cast<int>(todo.size()), started);
+      print_progress(o, ++done, static_cast<int>(to_run.size()), started);
       continue;
     }
     for (auto& [child_pid, child] : running)
@@ -173,23 +173,23 @@ void run_on_local_pool(const CampaignOptions& o, const std::vector<int>& todo) {
         waitpid(child_pid, &status, 0);
         record_crash(o, child.id, fmt::format("timed out after {:.0f} s", o.run_timeout_s));
         running.erase(child_pid);
-        print_progress(o, ++done, static_cast<int>(todo.size()), started);
+        print_progress(o, ++done, static_cast<int>(to_run.size()), started);
         break;
       }
     usleep(20000);
   }
-  if (o.progress && !todo.empty()) *o.progress << '\n';
+  if (o.progress && !to_run.empty()) *o.progress << '\n';
 }
 
 }  // namespace
 
 CampaignSummary run_campaign(const CampaignOptions& o) {
-  const std::vector<int> todo = runs_to_do(o);
+  const std::vector<int> to_run = runs_to_do(o);
   std::filesystem::create_directories(o.out_dir / "runs");
   switch (o.engine) {
-    case CampaignEngine::local: run_on_local_pool(o, todo); break;
-    case CampaignEngine::parallel: run_on_gnu_parallel(o, todo); break;
-    case CampaignEngine::slurm: run_on_slurm(o, todo); break;
+    case CampaignEngine::local: run_on_local_pool(o, to_run); break;
+    case CampaignEngine::parallel: run_on_gnu_parallel(o, to_run); break;
+    case CampaignEngine::slurm: run_on_slurm(o, to_run); break;
   }
   const CampaignSummary summary = summarise(o.out_dir, o.runs);
   write_file_atomically((o.out_dir / "summary.json").string(), summary.json(o));
