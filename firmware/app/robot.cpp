@@ -107,8 +107,12 @@ Blackbox g_blackbox(kBlackboxConfig, g_blackbox_ring);
 // root Hz over the DLPF's 20 Hz, 50 samples).
 struct WiringLimits {
   static constexpr uint16_t kHoldSamples = samples_within_ms(kRearmHoldMs, kControlRateHz);
-  static constexpr int16_t kGravityMinLsb = static_cast<int16_t>(kAccelLsbPerG / 16 * 15);  // cos 20 deg
-  static constexpr int16_t kCrossMaxLsb = static_cast<int16_t>(kAccelLsbPerG / 32 * 11);    // sin 20 deg
+  // Held within 20 deg of upright, with the accelerometer's zero-g offset
+  // uncalibrated (the datasheet's +-80 mg on x and y, +-100 mg on z): gravity
+  // along z at least cos 20 deg - 0.1 g (13/16 g), across at most
+  // sin 20 deg + 0.08 g (14/32 g).
+  static constexpr int16_t kGravityMinLsb = static_cast<int16_t>(kAccelLsbPerG / 16 * 13);
+  static constexpr int16_t kCrossMaxLsb = static_cast<int16_t>(kAccelLsbPerG / 32 * 14);
   static constexpr int16_t kStillRateLsb = kCalibrationStillSpreadLsb;
   static constexpr uint16_t kPulseSamples = samples_within_ms(100, kControlRateHz);
   static constexpr uint16_t kObserveSamples = samples_within_ms(120, kControlRateHz);  // the spin-down's tail
