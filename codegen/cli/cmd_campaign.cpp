@@ -71,13 +71,13 @@ void run_campaign_command(const CampaignCliOptions& c) {
     const int id = c.run_id >= 0 ? c.run_id : c.replay_id;
     verify::MilRun trace;
     const campaign::RunResult r =
-        campaign::run_one(spec, design, campaign::draw_run(spec, c.seed, id, c.spread, bias_draw(c)), campaign::CampaignLevel::mil, &trace);
+        campaign::run_one(spec, design, campaign::draw_run(spec, c.seed, id, c.spread, bias_draw(c)), &trace);
     campaign::write_result(out, r);
     if (c.replay_id < 0) return;
     const fs::path csv = out / fmt::format("replay-{}.csv", id);
     write_file_atomically(csv.string(), verify::mil_csv(trace));
     std::cout << fmt::format("run {}: {}{}; settling {:.3f} s, peak tilt {:.2f} deg; wrote {}\n", id,
-                             r.status == campaign::RunStatus::passed ? "passed" : "failed",
+                             campaign::status_name(r.status),
                              r.failure.empty() ? "" : " (" + r.failure + ")", r.settling_time_s,
                              degrees_from_radians(r.peak_tilt_rad), csv.string());
     return;

@@ -31,9 +31,9 @@ struct Child {
 std::vector<std::string> run_arguments(const CampaignOptions& o, int id) {
   std::vector<std::string> args = {o.upright_exe, "campaign", o.spec_path, "--seed", std::to_string(o.seed),
                                    "--spread", fmt::format("{}", o.spread), "--imu-bias",
-                                   o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec", "--out", o.out_dir.string(),
+                                   bias_draw_name(o.biases), "--out", o.out_dir.string(),
                                    "--run-id", std::to_string(id)};
-  if (o.level == CampaignLevel::pil) args.insert(args.end(), {"--level", "pil", "--elf", o.firmware_elf});
+  if (o.level == CampaignLevel::pil) args.insert(args.end(), {"--level", level_name(o.level), "--elf", o.firmware_elf});
   return args;
 }
 
@@ -227,16 +227,14 @@ std::string CampaignSummary::json(const CampaignOptions& o) const {
         "{}    {{\"id\": {}, \"status\": \"{}\", \"settling_time_s\": {}, \"replay\": \"upright campaign {} --seed {} "
         "--spread {} --imu-bias {} --level {} --replay {} --out {}\"}}",
         worst_rows.empty() ? "" : ",\n", r.draw.id,
-        r.status == RunStatus::passed ? "passed" : r.status == RunStatus::failed ? "failed" : "crashed",
-        r.settling_time_s, o.spec_path, o.seed, o.spread, o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec",
-        o.level == CampaignLevel::pil ? "pil" : "mil", r.draw.id, o.out_dir.string());
+        status_name(r.status), r.settling_time_s, o.spec_path, o.seed, o.spread, bias_draw_name(o.biases),
+        level_name(o.level), r.draw.id, o.out_dir.string());
   return fmt::format("{{\n  \"runs\": {}, \"passed\": {}, \"failed\": {}, \"crashed\": {},\n"
                      "  \"pass_rate\": {}, \"pass_rate_95\": [{}, {}],\n  \"cpu_s\": {}, \"runs_per_cpu_hour\": {},\n"
                      "  \"seed\": {}, \"spread\": {}, \"imu_bias\": \"{}\", \"level\": \"{}\",\n  \"worst\": [\n{}\n  ]\n}}\n",
                      runs, passed, failed, crashed, runs ? static_cast<double>(passed) / runs : 0.0, pass_rate_95.low,
                      pass_rate_95.high, cpu_s, runs_per_cpu_hour, o.seed, o.spread,
-                     o.biases == ImuBiasDraw::datasheet ? "datasheet" : "spec",
-                     o.level == CampaignLevel::pil ? "pil" : "mil", worst_rows);
+                     bias_draw_name(o.biases), level_name(o.level), worst_rows);
 }
 
 }  // namespace upright::campaign

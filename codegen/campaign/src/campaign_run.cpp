@@ -40,10 +40,6 @@ std::string json_text(const std::string& text) {
   return out;
 }
 
-const char* status_name(RunStatus s) {
-  return s == RunStatus::passed ? "passed" : s == RunStatus::failed ? "failed" : "crashed";
-}
-
 }  // namespace
 
 RunDraw draw_run(const RobotSpec& spec, std::uint64_t seed, int id, double spread, ImuBiasDraw biases) {
@@ -103,8 +99,7 @@ Scenario drawn_scenario(const RobotSpec& spec, const RunDraw& d) {
   return s;
 }
 
-RunResult run_one(const RobotSpec& spec, const ControllerDesign& design, const RunDraw& draw, CampaignLevel,
-                  verify::MilRun* trace) {
+RunResult run_one(const RobotSpec& spec, const ControllerDesign& design, const RunDraw& draw, verify::MilRun* trace) {
   const double started = process_cpu_s();
   const RobotSpec plant = drawn_plant(spec, draw);
   const Scenario scenario = drawn_scenario(spec, draw);
@@ -170,6 +165,12 @@ RunResult run_one_on_pil(const RobotSpec& spec, const std::string& firmware_elf,
   r.cpu_s = process_cpu_s() - started;
   return r;
 }
+
+const char* status_name(RunStatus s) {
+  return s == RunStatus::passed ? "passed" : s == RunStatus::failed ? "failed" : "crashed";
+}
+const char* bias_draw_name(ImuBiasDraw b) { return b == ImuBiasDraw::datasheet ? "datasheet" : "spec"; }
+const char* level_name(CampaignLevel l) { return l == CampaignLevel::pil ? "pil" : "mil"; }
 
 std::filesystem::path result_path(const std::filesystem::path& out_dir, int id) {
   return out_dir / "runs" / fmt::format("{:06d}.json", id);

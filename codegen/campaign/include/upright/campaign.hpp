@@ -59,10 +59,15 @@ struct RunResult {
 };
 
 // One run of the design (the spec's controller) on its drawn robot, in MIL.
-RunResult run_one(const RobotSpec& spec, const ControllerDesign& design, const RunDraw& draw, CampaignLevel level,
+RunResult run_one(const RobotSpec& spec, const ControllerDesign& design, const RunDraw& draw,
                   verify::MilRun* trace = nullptr);
 // The same trial with the firmware ELF (built from the spec) in PIL.
 RunResult run_one_on_pil(const RobotSpec& spec, const std::string& firmware_elf, const RunDraw& draw);
+
+// The words the result files, the summary and the command line use.
+const char* status_name(RunStatus status);      // passed, failed, crashed
+const char* bias_draw_name(ImuBiasDraw biases);  // datasheet, spec
+const char* level_name(CampaignLevel level);     // mil, pil
 
 // out_dir/runs/<id>.json, one line of JSON; read back as written.
 std::filesystem::path result_path(const std::filesystem::path& out_dir, int id);
